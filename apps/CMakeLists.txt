@@ -1,0 +1,1 @@
+# the executables (issue 4)

@@ -1,0 +1,85 @@
+/*!
+  \file vpProximityKernel.h
+  \brief Allocation-free fixed-size Eigen kernels behind the public classes (internal API, used
+  by vpServoProximity, vpProximityStability, the simulator and the benchmarks).
+
+  Every function cites the equation of Thomas & Chaumette (RA-L 2023) it implements. All
+  vectors are expressed in F_E. No function allocates on the heap.
+*/
+#pragma once
+
+#include <Eigen/Core>
+
+namespace vpProximityKernel
+{
+constexpr int kMaxSensors = 16;
+
+using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSensors, 1>;
+using Mat3N = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSensors>;
+using Vec3 = Eigen::Vector3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat3 = Eigen::Matrix3d;
+using Mat36 = Eigen::Matrix<double, 3, 6>;
+using Mat63 = Eigen::Matrix<double, 6, 3>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/*! Thresholds of the degeneracy checks (documented in the README). */
+constexpr double kNormalUnitTolerance = 1e-6;  //!< | |n_T| - 1 | allowed
+constexpr double kMinFacing = 1e-6;           //!< require n_T . n_Si < -kMinFacing
+constexpr double kMinRelativeL = 1e-10;       //!< |l| / scale below this: singular (eq. 21)
+
+/*! Constant description of an array: origins S_i, axes n_Si (columns) and C (3xN). */
+struct Geometry {
+  int n{0};
+  Mat3N origins;  //!< S_i = (r cos a, r sin a, d)
+  Mat3N axes;     //!< n_Si = (cos a, sin a, 0)
+  Mat3N C;        //!< combination matrix, 3xN
+};
+
+/*! The reduced model (beta_i, m_beta_i, n_T), i = 1..3, of eq. (8) (minimal) or (11) (C). */
+struct Reduced {
+  Vec3 beta{Vec3::Zero()};
+  Mat3 m_beta{Mat3::Zero()};  //!< column i = m_beta_i
+  Vec3 n_T{Vec3::Zero()};
+};
+
+enum class Status {
+  Ok = 0,
+  BadSize,           //!< delta size differs from the array
+  InvalidNormal,     //!< n_T zero, not unit or not finite
+  SensorNotFacing,   //!< some n_T . n_Si >= -kMinFacing
+  Singular,          //!< |l| too small (eq. 21)
+  NonFinite          //!< a reading is not finite
+};
+const char *toString(Status s);
+
+/*! eq. (8)/(11): beta_i = sum_j -C(i,j)/(n_T.n_Sj), m_beta_i = sum_j -C(i,j)/(n_T.n_Sj) m_Sj with
+    m_Sj = S_j + delta_j n_Sj. On failure, \p bad_sensor (if given) receives the index at fault. */
+Status reduce(const Geometry &g, const VecN &delta, const Vec3 &n_T, Reduced &out, int *bad_sensor = nullptr);
+
+/*! eq. (7)/(10)/(13): row i = [beta_i n_T^T, (m_beta_i x n_T)^T]. */
+void interaction(const Reduced &r, Mat36 &L);
+
+/*! eq. (20)-(21): column j of L^- = (1/l) [m_{j+} x m_{j-} ; beta_{j+} m_{j-} - beta_{j-} m_{j+}],
+    l = sum_i n_T . (beta_{i-} m_i x m_{i+}). Returns Singular when |l| is too small. */
+Status generalizedInverse(const Reduced &r, Mat63 &Lminus, double *l = nullptr);
+
+/*! eq. (20): P = diag(n n^T, I - n n^T). */
+void projector(const Vec3 &n_T, Mat6 &P);
+
+/*! eq. (19): L^+ = P L^- computed as P applied block-wise (no 6x6 product). */
+void pseudoInverseFromGeneralized(const Vec3 &n_T, const Mat63 &Lminus, Mat63 &Lplus);
+
+/*! e = C (delta - delta*), eq. (6)/(9). */
+void taskError(const Geometry &g, const VecN &delta, const VecN &delta_star, Vec3 &e);
+
+/*! Gershgorin analysis of the symmetric part of M (eq. (16)-(18)). */
+struct Gershgorin {
+  Mat3 Msym{Mat3::Zero()};
+  Vec3 O{Vec3::Zero()};    //!< centres, eq. (17)
+  Vec3 rho{Vec3::Zero()};  //!< radii, eq. (17)
+  double criterion{0.0};  //!< min(O_i - rho_i), eq. (18)
+  double lambdaMin{0.0};  //!< minimal eigenvalue of Msym, eq. (16)
+};
+void gershgorin(const Mat3 &M, Gershgorin &out);
+}  // namespace vpProximityKernel

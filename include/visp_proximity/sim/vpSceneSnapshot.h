@@ -1,0 +1,36 @@
+/*!
+  \file vpSceneSnapshot.h
+  \brief Plain geometric description of the simulated scene at one instant, in the robot base
+  frame F_0 (m). Filled by the simulator, drawn by vpSceneRenderer. No Bullet, no OpenCV.
+*/
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+/*! A capsule: segment [p0, p1] swept by a sphere of radius r (F_0, m). */
+struct vpSnapshotCapsule {
+  std::array<double, 3> p0{};
+  std::array<double, 3> p1{};
+  double radius{0.0};
+  int link{0};  //!< 0 = base, 1..7 = links, 8 = flange / array mount
+};
+
+/*! A sensor ray from its origin along its axis (F_0). hit = end point when the target is seen. */
+struct vpSnapshotRay {
+  std::array<double, 3> origin{};
+  std::array<double, 3> direction{};  //!< unit
+  double maxRange{0.0};               //!< m, used to draw a missed ray
+  std::optional<std::array<double, 3>> hit;
+};
+
+struct vpSceneSnapshot {
+  double time{0.0};                          //!< simulated time (s)
+  std::vector<vpSnapshotCapsule> capsules;   //!< the arm's collision capsules
+  std::array<std::array<double, 3>, 4> targetCorners{};  //!< the target board's corners, in order
+  std::vector<vpSnapshotRay> rays;           //!< one per sensor
+  vpHomogeneousMatrix fMe;                   //!< pose of F_E (the array frame) in F_0
+};

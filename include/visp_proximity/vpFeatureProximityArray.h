@@ -1,0 +1,55 @@
+/*!
+  \file vpFeatureProximityArray.h
+  \brief The 3 task features s = C delta of a proximity array as a ViSP visual feature.
+*/
+#pragma once
+
+#include <visp3/visual_features/vpBasicFeature.h>
+
+#include <visp_proximity/vpProximityArray.h>
+
+/*!
+  \class vpFeatureProximityArray
+  \brief s = C delta (3 features), interaction matrix L_e of eq. (7)/(10) at the stored readings
+  and normal. Works with ViSP's own vpServo:
+
+  \code
+  vpFeatureProximityArray s(array), s_star(array);
+  s_star.buildFrom(array.desiredReadings(0.2), n_T);
+  vpServo task;  task.setServo(vpServo::EYEINHAND_CAMERA);
+  task.setInteractionMatrixType(vpServo::CURRENT, vpServo::PSEUDO_INVERSE);
+  task.addFeature(s, s_star);  task.setLambda(0.8);
+  s.buildFrom(delta, nhat_T);
+  vpColVector v = task.computeControlLaw();   // = -lambda L^+ e, eq. (12)
+  \endcode
+*/
+class vpFeatureProximityArray : public vpBasicFeature
+{
+public:
+  explicit vpFeatureProximityArray(const vpProximityArray &array);
+  vpFeatureProximityArray(const vpFeatureProximityArray &) = default;
+  ~vpFeatureProximityArray() override = default;
+
+  /*! Store the readings (N, m) and the unit normal in F_E used by interaction(). */
+  void buildFrom(const vpColVector &delta, const vpColVector &eN_T);
+
+  void init() override;
+  /*! L_e (3x6), eq. (7)/(10), rows selected by \p select. */
+  vpMatrix interaction(unsigned int select = FEATURE_ALL) override;
+  /*! s - s* = C (delta - delta*), eq. (6)/(9). */
+  vpColVector error(const vpBasicFeature &s_star, unsigned int select = FEATURE_ALL) override;
+  void print(unsigned int select = FEATURE_ALL) const override;
+  vpFeatureProximityArray *duplicate() const override;
+  void display(const vpCameraParameters &, const vpImage<unsigned char> &, const vpColor & = vpColor::green,
+               unsigned int = 1) const override {}
+  void display(const vpCameraParameters &, const vpImage<vpRGBa> &, const vpColor & = vpColor::green,
+               unsigned int = 1) const override {}
+
+  const vpColVector &getReadings() const { return m_delta; }
+  const vpColVector &getNormal() const { return m_eN_T; }
+
+private:
+  vpProximityArray m_array;
+  vpColVector m_delta;
+  vpColVector m_eN_T{3, 0.0};
+};

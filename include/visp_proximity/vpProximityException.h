@@ -1,0 +1,29 @@
+/*!
+  \file vpProximityException.h
+  \brief Exception thrown by the proximity servo library on bad input or degenerate geometry.
+*/
+#pragma once
+
+#include <string>
+
+#include <visp3/core/vpException.h>
+
+/*!
+  \class vpProximityException
+  \brief Error of the proximity-based control library. The message always names the quantity,
+  its value and what is allowed.
+*/
+class vpProximityException : public vpException
+{
+public:
+  enum errorCodeEnum {
+    badDimension = 1000,   //!< a vector or matrix of the wrong size
+    invalidNormal,         //!< surface normal zero, not unit or not finite
+    sensorNotFacing,       //!< n_T . n_Si >= -eps: a sensor axis parallel to, or facing away from, the plane
+    degenerateGeometry,    //!< l (eq. 21) close to 0: the interaction matrix is singular
+    badCombination,        //!< C is not 3xN or not full rank
+    badParameter,          //!< a gain, distance or extrinsic parameter out of range or not finite
+    noIntersection         //!< a sensor ray does not hit the plane
+  };
+  vpProximityException(int code, const std::string &msg) : vpException(code, msg) {}
+};

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# One command: install dependencies, configure, build and run the whole test suite (ctest).
+#   scripts/test.sh                 # Release build in build/
+#   BUILD_DIR=... BUILD_TYPE=... scripts/test.sh
+#   SANITIZE=address,undefined scripts/test.sh   # ASan + UBSan build in build-asan/
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh"
+BUILD_TYPE="${BUILD_TYPE:-Release}"
+SANITIZE="${SANITIZE:-}"
+if [ -n "$SANITIZE" ]; then
+  BUILD_DIR="${BUILD_DIR:-$root/build-sanitize}"
+  BUILD_TYPE=RelWithDebInfo
+else
+  BUILD_DIR="${BUILD_DIR:-$root/build}"
+fi
+JOBS="${JOBS:-$(nproc)}"
+cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DVPPROX_SANITIZE="$SANITIZE"
+cmake --build "$BUILD_DIR" -j "$JOBS"
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ${CTEST_ARGS:-}

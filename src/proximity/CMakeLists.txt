@@ -1,0 +1,17 @@
+# visp_proximity::proximity - the servo library (ViSP + Eigen, no Bullet).
+add_library(proximity
+  vpProximityKernel.cpp
+  vpThinFieldSensor.cpp
+  vpProximityArray.cpp
+  vpFeatureProximityArray.cpp
+  vpServoProximity.cpp
+  vpProximityStability.cpp
+)
+add_library(visp_proximity::proximity ALIAS proximity)
+set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity)
+target_include_directories(proximity PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(proximity PUBLIC visp_core visp_visual_features visp_vs Eigen3::Eigen)
+vpprox_set_warnings(proximity)
+install(TARGETS proximity EXPORT visp_proximityTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
