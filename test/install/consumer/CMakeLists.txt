@@ -1,0 +1,8 @@
+# A user project: links the installed visp_proximity package, nothing from its source tree.
+cmake_minimum_required(VERSION 3.16)
+project(consumer LANGUAGES CXX)
+find_package(visp_proximity 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer visp_proximity::proximity visp_proximity::sim)
+# The installed package tells where its data (the Panda model) is.
+target_compile_definitions(consumer PRIVATE PANDA_MODEL="${visp_proximity_DATA_DIR}/panda.yaml")
