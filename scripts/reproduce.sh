@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# One command: install dependencies, build, run the paper's 16 case-study runs (4 cases x
+# {minimal, redundant} x {classical, new}), plot them and write results/REPORT.md.
+#   scripts/reproduce.sh                  # everything, results in results/
+#   RESULTS=out scripts/reproduce.sh      # another output folder
+#   RENDER=0 scripts/reproduce.sh         # no scene snapshots
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh"
+BUILD_DIR="${BUILD_DIR:-$root/build}"
+RESULTS="${RESULTS:-$root/results}"
+RENDER="${RENDER:-1}"
+cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$BUILD_DIR" -j "$(nproc)" --target vpprox_case
+render_opt=()
+[ "$RENDER" = "1" ] && render_opt=(--render)
+"$BUILD_DIR/apps/vpprox_case" --all --config "$root/config/paper.yaml" --output "$RESULTS" "${render_opt[@]}"
+/usr/bin/python3 "$root/scripts/plot_results.py" "$RESULTS"
+/usr/bin/python3 "$root/scripts/make_report.py" "$RESULTS"
+echo "reproduce: see $RESULTS/REPORT.md"

@@ -1,0 +1,42 @@
+/*!
+  \file vpCsvLog.h
+  \brief CSV writer of the case-study runs (the contract of the README, section "CSV output").
+  Fixed column set per run, one row per control step, each row flushed so that a run that stops
+  keeps everything written so far. Numbers are printed with "%.17g" (round-trip exact, so the
+  same run gives the same bytes).
+*/
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+class vpCsvLog
+{
+public:
+  vpCsvLog() = default;
+  ~vpCsvLog();
+  vpCsvLog(const vpCsvLog &) = delete;
+  vpCsvLog &operator=(const vpCsvLog &) = delete;
+
+  /*! Opens \p path (truncates) and writes the header. \throw std::runtime_error naming the path. */
+  void open(const std::string &path, const std::vector<std::string> &columns);
+  bool isOpen() const { return m_file != nullptr; }
+  /*! Appends one value to the current row (in column order). */
+  void add(double x);
+  void add(const double *x, int n);
+  /*! Ends the row, checks its width and flushes. \throw std::logic_error on a width mismatch. */
+  void endRow();
+  void close();
+  std::size_t columnCount() const { return m_columns; }
+
+  /*! The column names of a run with \p nSensors sensors (README contract). */
+  static std::vector<std::string> runColumns(int nSensors);
+
+private:
+  std::FILE *m_file{nullptr};
+  std::string m_path;
+  std::size_t m_columns{0};
+  std::size_t m_inRow{0};
+  std::string m_line;
+};

@@ -1,0 +1,75 @@
+#include <casestudy/vpCsvLog.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+vpCsvLog::~vpCsvLog() { close(); }
+
+void vpCsvLog::open(const std::string &path, const std::vector<std::string> &columns)
+{
+  close();
+  m_file = std::fopen(path.c_str(), "w");
+  if (!m_file)
+    throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
+  m_path = path;
+  m_columns = columns.size();
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (i) header += ',';
+    header += columns[i];
+  }
+  header += '\n';
+  std::fputs(header.c_str(), m_file);
+  std::fflush(m_file);
+  m_line.reserve(32 * m_columns);
+  m_inRow = 0;
+}
+
+void vpCsvLog::add(double x)
+{
+  char buf[40];
+  const int n = std::snprintf(buf, sizeof(buf), m_inRow ? ",%.17g" : "%.17g", x);
+  m_line.append(buf, static_cast<std::size_t>(n));
+  ++m_inRow;
+}
+
+void vpCsvLog::add(const double *x, int n)
+{
+  for (int i = 0; i < n; ++i) add(x[i]);
+}
+
+void vpCsvLog::endRow()
+{
+  if (!m_file) throw std::logic_error("vpCsvLog: row written to a closed file");
+  if (m_inRow != m_columns)
+    throw std::logic_error("vpCsvLog: " + m_path + ": row has " + std::to_string(m_inRow) + " values, header has " +
+                           std::to_string(m_columns));
+  m_line += '\n';
+  std::fputs(m_line.c_str(), m_file);
+  std::fflush(m_file);
+  m_line.clear();
+  m_inRow = 0;
+}
+
+void vpCsvLog::close()
+{
+  if (m_file) {
+    std::fclose(m_file);
+    m_file = nullptr;
+  }
+}
+
+std::vector<std::string> vpCsvLog::runColumns(int nSensors)
+{
+  std::vector<std::string> c{"t"};
+  for (int i = 1; i <= 3; ++i) c.push_back("e_" + std::to_string(i));
+  for (int i = 1; i <= 3; ++i) c.push_back("e_true_" + std::to_string(i));
+  for (const char *k : {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"}) c.push_back(k);
+  for (int i = 1; i <= nSensors; ++i) c.push_back("delta_" + std::to_string(i));
+  for (int i = 1; i <= nSensors; ++i) c.push_back("delta_true_" + std::to_string(i));
+  for (const char *k : {"n_x", "n_y", "n_z", "nhat_x", "nhat_y", "nhat_z", "criterion", "lambda_min"}) c.push_back(k);
+  for (int i = 1; i <= 7; ++i) c.push_back("q_" + std::to_string(i));
+  for (const char *k : {"p_x", "p_y", "p_z", "tu_x", "tu_y", "tu_z"}) c.push_back(k);
+  return c;
+}
