@@ -1,7 +1,7 @@
 # visp_proximity::sim - Panda model, Bullet world, ray-cast proximity sensors, renderer.
 # Bullet stays inside: no Bullet header in include/visp_proximity/sim.
 add_library(sim
-  placeholder.cpp
+  vpPandaModel.cpp
 )
 add_library(visp_proximity::sim ALIAS sim)
 set_target_properties(sim PROPERTIES OUTPUT_NAME visp_proximity_sim EXPORT_NAME sim)

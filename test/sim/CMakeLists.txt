@@ -1,1 +1,2 @@
-# tests
+# tests of visp_proximity::sim
+vpprox_add_gtest(test_sim_panda_model SOURCES test_panda_model.cpp LIBS sim)
