@@ -25,5 +25,5 @@ public:
     badParameter,          //!< a gain, distance or extrinsic parameter out of range or not finite
     noIntersection         //!< a sensor ray does not hit the plane
   };
-  vpProximityException(int code, const std::string &msg) : vpException(code, msg) {}
+  vpProximityException(int errorCode, const std::string &msg) : vpException(errorCode, msg) {}
 };

@@ -44,7 +44,7 @@ public:
 
   explicit vpServoProximity(const vpProximityArray &array);
 
-  void setLambda(double lambda);                //!< constant gain; \throw badParameter if <= 0 or not finite
+  void setLambda(double lambda);                //!< constant gain (1/s, default 0.5); \throw badParameter if <= 0 or not finite
   void setLambda(const vpAdaptiveGain &gain);   //!< adaptive gain of ||e||_inf, as vpServo
   void setControlLaw(vpControlLaw law) { m_law = law; }
   void setInteractionMatrixType(vpInteractionAt at) { m_at = at; }
@@ -57,7 +57,8 @@ public:
       (F_E, toward the sensors). Writes the 6-vector velocity of F_E in F_E into \p v (resized
       to 6 if needed). With DESIRED, L_e is evaluated at delta* and eN_T.
       \throw vpProximityException: badDimension, invalidNormal, sensorNotFacing, degenerateGeometry
-      (l close to 0, eq. (21)), noIntersection for non-finite readings. Never returns NaN or inf. */
+      (l close to 0, eq. (21)), noIntersection for non-finite readings, badParameter when no
+      desired readings were set. Never returns NaN or inf; on error \p v is left unchanged. */
   void computeControlLaw(const vpColVector &delta, const vpColVector &eN_T, vpColVector &v);
   vpColVector computeControlLaw(const vpColVector &delta, const vpColVector &eN_T);
 
@@ -65,6 +66,7 @@ public:
   vpMatrix getInteractionMatrix() const;     //!< L_e (3x6) of the last step
   vpMatrix getInverse() const;               //!< the inverse used (6x3): L^+ or L^-
   vpMatrix getGeneralizedInverse() const;    //!< L^- (6x3) of the last step
+  vpInteractionAt getInteractionMatrixType() const { return m_at; }
   double getLambda() const { return m_lambdaValue; }  //!< gain used at the last step
   vpControlLaw getControlLaw() const { return m_law; }
   const vpProximityArray &getArray() const { return m_array; }
@@ -84,7 +86,11 @@ private:
   vpControlLaw m_law{CLASSICAL_PSEUDO_INVERSE};
   vpInteractionAt m_at{CURRENT};
   vpAdaptiveGain m_gain{};
+  bool m_constantGain{true};   //!< true: m_lambdaConst, false: m_gain.value(||e||_inf)
+  double m_lambdaConst{0.5};   //!< constant gain (default 0.5, 1/s)
   double m_lambdaValue{0.0};
+  bool m_hasDesired{false};
+  vpProximityKernel::Reduced m_reduced;
   vpProximityKernel::VecN m_deltaStarK;
   vpProximityKernel::Vec3 m_e{vpProximityKernel::Vec3::Zero()};
   vpProximityKernel::Mat36 m_L{vpProximityKernel::Mat36::Zero()};

@@ -1,6 +1,7 @@
 # visp_proximity::proximity - the servo library (ViSP + Eigen, no Bullet).
 add_library(proximity
   vpProximityKernel.cpp
+  vpProximityErrors.cpp
   vpThinFieldSensor.cpp
   vpProximityArray.cpp
   vpFeatureProximityArray.cpp

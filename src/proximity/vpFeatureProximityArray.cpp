@@ -1,1 +1,1 @@
-// implemented in issue 2
+// implemented later in issue 2

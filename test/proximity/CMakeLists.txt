@@ -1,1 +1,4 @@
-# tests
+# Tests of the servo library (issue 2).
+vpprox_add_gtest(test_proximity_sensor SOURCES testThinFieldSensor.cpp LIBS proximity)
+vpprox_add_gtest(test_proximity_array SOURCES testProximityArray.cpp LIBS proximity)
+vpprox_add_gtest(test_proximity_servo SOURCES testServoProximity.cpp LIBS proximity)

@@ -23,10 +23,19 @@ using Mat36 = Eigen::Matrix<double, 3, 6>;
 using Mat63 = Eigen::Matrix<double, 6, 3>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
-/*! Thresholds of the degeneracy checks (documented in the README). */
+/*! Thresholds of the degeneracy checks (documented in the README).
+    - n_T must satisfy | |n_T| - 1 | <= kNormalUnitTolerance (a normal that is not unit would
+      silently scale beta_i and the projector P of eq. (20)).
+    - every sensor must face the plane: n_T . n_Si < -kMinFacing; beyond that 1/(n_T . n_Si) of
+      eq. (8)/(11) blows up (kMinFacing = 1e-6 means an axis within ~0.06 mdeg of the plane).
+    - |l| of eq. (20)-(21) is compared to the natural scale of its three terms,
+      l_scale = sum_i |beta_{i-}| |m_{beta_i}| |m_{beta_{i+}}| (each term n_T . (beta_{i-} m_i x m_{i+})
+      is bounded by it since |n_T| = 1): singular when |l| < kMinRelativeL * l_scale, i.e. when the
+      three reduced points are within ~1e-10 relative of being coplanar with n_T (L_e of rank < 3).
+      The threshold is scale-free: it does not change when the array is scaled (m in mm or in m). */
 constexpr double kNormalUnitTolerance = 1e-6;  //!< | |n_T| - 1 | allowed
 constexpr double kMinFacing = 1e-6;           //!< require n_T . n_Si < -kMinFacing
-constexpr double kMinRelativeL = 1e-10;       //!< |l| / scale below this: singular (eq. 21)
+constexpr double kMinRelativeL = 1e-10;       //!< |l| / l_scale below this: singular (eq. 21)
 
 /*! Constant description of an array: origins S_i, axes n_Si (columns) and C (3xN). */
 struct Geometry {
@@ -56,6 +65,11 @@ const char *toString(Status s);
 /*! eq. (8)/(11): beta_i = sum_j -C(i,j)/(n_T.n_Sj), m_beta_i = sum_j -C(i,j)/(n_T.n_Sj) m_Sj with
     m_Sj = S_j + delta_j n_Sj. On failure, \p bad_sensor (if given) receives the index at fault. */
 Status reduce(const Geometry &g, const VecN &delta, const Vec3 &n_T, Reduced &out, int *bad_sensor = nullptr);
+/*! Same as above, reading the g.n readings from \p delta (no copy, e.g. vpColVector::data). */
+Status reduce(const Geometry &g, const double *delta, const Vec3 &n_T, Reduced &out, int *bad_sensor = nullptr);
+
+/*! Checks that \p n_T is finite and unit (kNormalUnitTolerance). */
+Status checkNormal(const Vec3 &n_T);
 
 /*! eq. (7)/(10)/(13): row i = [beta_i n_T^T, (m_beta_i x n_T)^T]. */
 void interaction(const Reduced &r, Mat36 &L);
@@ -63,6 +77,9 @@ void interaction(const Reduced &r, Mat36 &L);
 /*! eq. (20)-(21): column j of L^- = (1/l) [m_{j+} x m_{j-} ; beta_{j+} m_{j-} - beta_{j-} m_{j+}],
     l = sum_i n_T . (beta_{i-} m_i x m_{i+}). Returns Singular when |l| is too small. */
 Status generalizedInverse(const Reduced &r, Mat63 &Lminus, double *l = nullptr);
+
+/*! l of eq. (20)-(21) and its scale l_scale = sum_i |beta_{i-}| |m_i| |m_{i+}| (see kMinRelativeL). */
+double lValue(const Reduced &r, double *l_scale = nullptr);
 
 /*! eq. (20): P = diag(n n^T, I - n n^T). */
 void projector(const Vec3 &n_T, Mat6 &P);
@@ -72,6 +89,8 @@ void pseudoInverseFromGeneralized(const Vec3 &n_T, const Mat63 &Lminus, Mat63 &L
 
 /*! e = C (delta - delta*), eq. (6)/(9). */
 void taskError(const Geometry &g, const VecN &delta, const VecN &delta_star, Vec3 &e);
+/*! Same, reading g.n values from raw arrays (no copy). */
+void taskError(const Geometry &g, const double *delta, const double *delta_star, Vec3 &e);
 
 /*! Gershgorin analysis of the symmetric part of M (eq. (16)-(18)). */
 struct Gershgorin {
@@ -81,5 +100,8 @@ struct Gershgorin {
   double criterion{0.0};  //!< min(O_i - rho_i), eq. (18)
   double lambdaMin{0.0};  //!< minimal eigenvalue of Msym, eq. (16)
 };
+/*! Fills \p out from M: Msym = (M + M^T)/2, O_i = Msym(i,i), rho_i = sum_{j != i} |Msym(i,j)|,
+    criterion = min(O_i - rho_i), lambdaMin by Eigen's closed-form 3x3 symmetric solver
+    (SelfAdjointEigenSolver::computeDirect). Fixed size, no allocation. */
 void gershgorin(const Mat3 &M, Gershgorin &out);
 }  // namespace vpProximityKernel
