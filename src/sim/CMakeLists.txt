@@ -2,6 +2,7 @@
 # Bullet stays inside: no Bullet header in include/visp_proximity/sim.
 add_library(sim
   vpPandaModel.cpp
+  vpSceneRenderer.cpp
 )
 add_library(visp_proximity::sim ALIAS sim)
 set_target_properties(sim PROPERTIES OUTPUT_NAME visp_proximity_sim EXPORT_NAME sim)
