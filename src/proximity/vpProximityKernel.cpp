@@ -158,6 +158,20 @@ void taskError(const Geometry &g, const VecN &delta, const VecN &delta_star, Vec
   taskError(g, delta.data(), delta_star.data(), e);
 }
 
+Status closedLoop(const Reduced &truth, const Reduced &est, Mat3 &Mp, Mat3 &Mn)
+{
+  Mat63 Lm, Lp;
+  const Status st = generalizedInverse(est, Lm);
+  if (st != Status::Ok)
+    return st;
+  Mat36 L;
+  interaction(truth, L);
+  pseudoInverseFromGeneralized(est.n_T, Lm, Lp);
+  Mn.noalias() = L * Lm;  // eq. (29)
+  Mp.noalias() = L * Lp;  // eq. (28)
+  return Status::Ok;
+}
+
 void gershgorin(const Mat3 &M, Gershgorin &out)
 {
   // eq. (16)-(18)

@@ -1,1 +1,301 @@
-// implemented later in issue 2
+// Stability analysis, Thomas & Chaumette RA-L 2023 section III, eq. (14)-(18), (28)-(40).
+//
+// Notation: true model (beta_i, m_i = m_beta_i, n = n_T), estimated model (b_i = beta^_i,
+// h_i = m^_beta_i, nh = n^_T), lh = l^ of eq. (20) computed with the estimated model. Indices are
+// circular on {0,1,2}: i+ = i+1, i- = i-1; for i != j, k is the third index and
+// gamma = 1 iff j = i+ (i.e. (i,j,k) = (1,2,3), (2,3,1), (3,1,2)), 0 otherwise.
+//
+// Every closed form below was derived from the direct product (row i of L) * (column j of
+// P^ L^-^) [or of L^-^]; it is tested against that product in testProximityStability.cpp.
+// Differences with the printed paper (all checked numerically there):
+//  - eq. (40), last lines: the first term shows beta^_{j+}; the derivation gives the TRUE beta_i
+//    ((n.nh) nh.(beta_i h_{j+} x h_{j-})), as in p_l_i of eq. (31).
+//  - eq. (32): p_b_ij is printed with eps*_i; the product gives eps*_j (the column index), which is
+//    also what eq. (34) uses (eps*_j m_i + eps*_i m_j).
+//  - eq. (36): n_l_i is printed with beta^_i in its first term; the product gives the TRUE beta_i:
+//    n_l_i = n.(beta_i h_{i+} x h_{i-} + b_{i+} h_{i-} x m_i + b_{i-} m_i x h_{i+}).
+//  - eq. (36): n_l is printed as sum_i nh.(b_i h_i x h_{i+}); the product (and eq. (20), (31), (39))
+//    gives l^ = sum_i nh.(b_{i-} h_i x h_{i+}).
+//  - eq. (38): the printed bracket multiplies both terms by beta^_k; the product gives
+//    n_a_ij + n_a_ji = (-1)^gamma / l^ (b_k n.(epsx_i - epsx_j) + n.(h_k x (eps-_i - eps-_j))).
+//  - the off-diagonal (-1)^gamma forms of eq. (31), (34) and (36) agree with the product with the
+//    gamma convention above (gamma = 1 for j = i+).
+#include <visp_proximity/vpProximityStability.h>
+
+#include <cmath>
+#include <sstream>
+
+#include <visp_proximity/vpProximityException.h>
+
+#include "vpProximityErrors.h"
+
+namespace K = vpProximityKernel;
+
+namespace
+{
+inline int nxt(int i) { return i == 2 ? 0 : i + 1; }
+inline int prv(int i) { return i == 0 ? 2 : i - 1; }
+inline int third(int i, int j) { return 3 - i - j; }
+inline double sgn(int i, int j) { return (j == nxt(i)) ? -1.0 : 1.0; }  // (-1)^gamma
+
+K::Reduced reduceModel(const vpProximityModel &m, const char *where)
+{
+  const K::Geometry &g = m.array.geometry();
+  if (m.delta.size() != static_cast<unsigned int>(g.n) || m.eN_T.size() != 3) {
+    std::ostringstream os;
+    os << where << ": delta has " << m.delta.size() << " entries (must be N = " << g.n << "), n_T has "
+       << m.eN_T.size() << " (must be 3)";
+    throw vpProximityException(vpProximityException::badDimension, os.str());
+  }
+  const K::Vec3 n(m.eN_T[0], m.eN_T[1], m.eN_T[2]);
+  K::Reduced r;
+  int bad = -1;
+  const K::Status st = K::reduce(g, m.delta.data, n, r, &bad);
+  vpproxdetail::throwIfError(st, where, g, n, bad, m.delta.data);
+  return r;
+}
+
+double estimatedL(const K::Reduced &est, const char *where, const K::Geometry &g)
+{
+  double scale = 0.0;
+  const double l = K::lValue(est, &scale);
+  if (!std::isfinite(l) || !(std::fabs(l) >= K::kMinRelativeL * scale) || !(scale > 0.0))
+    vpproxdetail::throwIfError(K::Status::Singular, where, g, est.n_T, -1, nullptr, l, scale);
+  return l;
+}
+
+vpMatrix toVp(const K::Mat3 &m)
+{
+  vpMatrix out(3, 3);
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      out[i][j] = m(i, j);
+  return out;
+}
+
+K::Mat3 toK(const vpMatrix &m)
+{
+  if (m.getRows() != 3 || m.getCols() != 3) {
+    std::ostringstream os;
+    os << "vpProximityStability::analyse: M must be 3x3, got " << m.getRows() << "x" << m.getCols();
+    throw vpProximityException(vpProximityException::badDimension, os.str());
+  }
+  K::Mat3 out;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      out(i, j) = m[i][j];
+  return out;
+}
+
+vpStabilityResult fromKernel(const K::Mat3 &M, const K::Gershgorin &g)
+{
+  vpStabilityResult r;
+  r.M = toVp(M);
+  r.Msym = toVp(g.Msym);
+  r.lambdaMin = g.lambdaMin;
+  r.O.resize(3);
+  r.rho.resize(3);
+  for (unsigned int i = 0; i < 3; ++i) {
+    r.O[i] = g.O(i);
+    r.rho[i] = g.rho(i);
+  }
+  r.criterion = g.criterion;
+  return r;
+}
+
+// The error vectors of eq. (31), (32), (36) for i = 0..2.
+struct ErrorTerms {
+  K::Vec3 epsX[3];     //!< eps^x_i = m_i x h_i
+  K::Vec3 epsP[3];     //!< eps'_i = (n.nh) nh x beta_i h_i - n x b_i m_i
+  K::Vec3 epsM[3];     //!< eps^-_i = b_i m_i - beta_i h_i
+  double epsStar[3];   //!< eps*_j = nh.(b_{j+} h_{j-} - b_{j-} h_{j+})
+  K::Vec3 epsN;        //!< eps^x_nT = n x nh
+};
+
+ErrorTerms errorTerms(const K::Reduced &t, const K::Reduced &e)
+{
+  ErrorTerms E;
+  const K::Vec3 &n = t.n_T, &nh = e.n_T;
+  const double nn = n.dot(nh);
+  for (int i = 0; i < 3; ++i) {
+    const K::Vec3 m = t.m_beta.col(i), h = e.m_beta.col(i);
+    E.epsX[i] = m.cross(h);
+    E.epsP[i] = nn * nh.cross(t.beta(i) * h) - n.cross(e.beta(i) * m);
+    E.epsM[i] = e.beta(i) * m - t.beta(i) * h;
+    E.epsStar[i] = nh.dot(e.beta(nxt(i)) * e.m_beta.col(prv(i)) - e.beta(prv(i)) * e.m_beta.col(nxt(i)));
+  }
+  E.epsN = n.cross(nh);
+  return E;
+}
+
+// eq. (30)-(32) with the corrections listed at the top of this file.
+void decomposeClassicalK(const K::Reduced &t, const K::Reduced &e, double lh, K::Mat3 &A, K::Mat3 &B)
+{
+  const ErrorTerms E = errorTerms(t, e);
+  const K::Vec3 &n = t.n_T, &nh = e.n_T;
+  const double nn = n.dot(nh);
+  for (int i = 0; i < 3; ++i) {
+    const K::Vec3 m = t.m_beta.col(i);
+    const int ip = nxt(i), im = prv(i);
+    for (int j = 0; j < 3; ++j) {
+      if (i == j) {
+        // p_l_i of eq. (31)
+        const double pli = nn * nh.dot(t.beta(i) * e.m_beta.col(ip).cross(e.m_beta.col(im))) +
+                           n.dot(e.beta(ip) * e.m_beta.col(im).cross(m) + e.beta(im) * m.cross(e.m_beta.col(ip)));
+        A(i, i) = pli / lh;
+      } else {
+        const int k = third(i, j);
+        A(i, j) = sgn(i, j) * (e.m_beta.col(k).dot(E.epsP[i]) + e.beta(k) * n.dot(E.epsX[i])) / lh;
+      }
+      B(i, j) = -E.epsN.dot(m) * E.epsStar[j] / lh;  // eq. (32), eps*_j (printed eps*_i)
+    }
+  }
+}
+
+// eq. (35)-(36) with the corrections listed at the top of this file.
+void decomposeNewK(const K::Reduced &t, const K::Reduced &e, double lh, K::Mat3 &A)
+{
+  const ErrorTerms E = errorTerms(t, e);
+  const K::Vec3 &n = t.n_T;
+  for (int i = 0; i < 3; ++i) {
+    const K::Vec3 m = t.m_beta.col(i);
+    const int ip = nxt(i), im = prv(i);
+    for (int j = 0; j < 3; ++j) {
+      if (i == j) {
+        // n_l_i of eq. (36) with the TRUE beta_i in the first term
+        const double nli = n.dot(t.beta(i) * e.m_beta.col(ip).cross(e.m_beta.col(im)) +
+                                 e.beta(ip) * e.m_beta.col(im).cross(m) + e.beta(im) * m.cross(e.m_beta.col(ip)));
+        A(i, i) = nli / lh;
+      } else {
+        const int k = third(i, j);
+        A(i, j) = sgn(i, j) * n.dot(e.m_beta.col(k).cross(E.epsM[i]) + e.beta(k) * E.epsX[i]) / lh;
+      }
+    }
+  }
+}
+
+vpStabilityResult withIntervals(const K::Mat3 &M, const K::Vec3 &O, const K::Vec3 &rho)
+{
+  K::Gershgorin g;
+  K::gershgorin(M, g);  // Msym and lambda_m from the matrix itself
+  g.O = O;
+  g.rho = rho;
+  g.criterion = (O - rho).minCoeff();
+  return fromKernel(M, g);
+}
+}  // namespace
+
+vpMatrix vpProximityStability::closedLoopClassical(const vpProximityModel &trueModel,
+                                                   const vpProximityModel &estimated)
+{
+  const K::Reduced t = reduceModel(trueModel, "vpProximityStability (true model)");
+  const K::Reduced e = reduceModel(estimated, "vpProximityStability (estimated model)");
+  K::Mat3 Mp, Mn;
+  const K::Status st = K::closedLoop(t, e, Mp, Mn);
+  if (st != K::Status::Ok)
+    estimatedL(e, "vpProximityStability::closedLoopClassical (estimated model)", estimated.array.geometry());
+  return toVp(Mp);
+}
+
+vpMatrix vpProximityStability::closedLoopNew(const vpProximityModel &trueModel, const vpProximityModel &estimated)
+{
+  const K::Reduced t = reduceModel(trueModel, "vpProximityStability (true model)");
+  const K::Reduced e = reduceModel(estimated, "vpProximityStability (estimated model)");
+  K::Mat3 Mp, Mn;
+  const K::Status st = K::closedLoop(t, e, Mp, Mn);
+  if (st != K::Status::Ok)
+    estimatedL(e, "vpProximityStability::closedLoopNew (estimated model)", estimated.array.geometry());
+  return toVp(Mn);
+}
+
+vpStabilityResult vpProximityStability::analyse(const vpMatrix &M)
+{
+  const K::Mat3 Mk = toK(M);
+  if (!Mk.allFinite())
+    throw vpProximityException(vpProximityException::badParameter,
+                               "vpProximityStability::analyse: M has non-finite entries");
+  K::Gershgorin g;
+  K::gershgorin(Mk, g);
+  return fromKernel(Mk, g);
+}
+
+void vpProximityStability::decomposeClassical(const vpProximityModel &trueModel, const vpProximityModel &estimated,
+                                              vpMatrix &A_p, vpMatrix &B_p)
+{
+  const char *where = "vpProximityStability::decomposeClassical";
+  const K::Reduced t = reduceModel(trueModel, where);
+  const K::Reduced e = reduceModel(estimated, where);
+  const double lh = estimatedL(e, where, estimated.array.geometry());
+  K::Mat3 A, B;
+  decomposeClassicalK(t, e, lh, A, B);
+  A_p = toVp(A);
+  B_p = toVp(B);
+}
+
+vpMatrix vpProximityStability::decomposeNew(const vpProximityModel &trueModel, const vpProximityModel &estimated)
+{
+  const char *where = "vpProximityStability::decomposeNew";
+  const K::Reduced t = reduceModel(trueModel, where);
+  const K::Reduced e = reduceModel(estimated, where);
+  const double lh = estimatedL(e, where, estimated.array.geometry());
+  K::Mat3 A;
+  decomposeNewK(t, e, lh, A);
+  return toVp(A);
+}
+
+vpStabilityResult vpProximityStability::gershgorinClassical(const vpProximityModel &trueModel,
+                                                            const vpProximityModel &estimated)
+{
+  const char *where = "vpProximityStability::gershgorinClassical";
+  const K::Reduced t = reduceModel(trueModel, where);
+  const K::Reduced e = reduceModel(estimated, where);
+  const double lh = estimatedL(e, where, estimated.array.geometry());
+  K::Mat3 A, B;
+  decomposeClassicalK(t, e, lh, A, B);
+  const ErrorTerms E = errorTerms(t, e);
+  K::Vec3 O, rho;
+  for (int i = 0; i < 3; ++i) {
+    O(i) = A(i, i) + B(i, i);  // eq. (33)
+    rho(i) = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      if (j == i)
+        continue;
+      const int k = third(i, j);
+      // eq. (34)
+      const double aij_aji = sgn(i, j) / lh *
+                             (e.beta(k) * t.n_T.dot(E.epsX[i] - E.epsX[j]) + e.m_beta.col(k).dot(E.epsP[i] - E.epsP[j]));
+      const double bij_bji =
+          -E.epsN.dot(E.epsStar[j] * t.m_beta.col(i) + E.epsStar[i] * t.m_beta.col(j)) / lh;
+      rho(i) += std::fabs(0.5 * aij_aji + 0.5 * bij_bji);
+    }
+  }
+  return withIntervals(A + B, O, rho);
+}
+
+vpStabilityResult vpProximityStability::gershgorinNew(const vpProximityModel &trueModel,
+                                                      const vpProximityModel &estimated)
+{
+  const char *where = "vpProximityStability::gershgorinNew";
+  const K::Reduced t = reduceModel(trueModel, where);
+  const K::Reduced e = reduceModel(estimated, where);
+  const double lh = estimatedL(e, where, estimated.array.geometry());
+  K::Mat3 A;
+  decomposeNewK(t, e, lh, A);
+  const ErrorTerms E = errorTerms(t, e);
+  K::Vec3 O, rho;
+  for (int i = 0; i < 3; ++i) {
+    O(i) = A(i, i);  // eq. (37)
+    rho(i) = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      if (j == i)
+        continue;
+      const int k = third(i, j);
+      // eq. (38), corrected bracket: beta^_k multiplies only the eps^x term
+      const double aij_aji = sgn(i, j) / lh *
+                             (e.beta(k) * t.n_T.dot(E.epsX[i] - E.epsX[j]) +
+                              t.n_T.dot(e.m_beta.col(k).cross(E.epsM[i] - E.epsM[j])));
+      rho(i) += 0.5 * std::fabs(aij_aji);
+    }
+  }
+  return withIntervals(A, O, rho);
+}

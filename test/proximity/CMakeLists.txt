@@ -2,3 +2,5 @@
 vpprox_add_gtest(test_proximity_sensor SOURCES testThinFieldSensor.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_array SOURCES testProximityArray.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_servo SOURCES testServoProximity.cpp LIBS proximity)
+vpprox_add_gtest(test_proximity_feature SOURCES testFeatureProximityArray.cpp LIBS proximity)
+vpprox_add_gtest(test_proximity_stability SOURCES testProximityStability.cpp LIBS proximity)

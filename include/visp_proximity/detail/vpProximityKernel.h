@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 
 namespace vpProximityKernel
 {
@@ -91,6 +92,11 @@ void pseudoInverseFromGeneralized(const Vec3 &n_T, const Mat63 &Lminus, Mat63 &L
 void taskError(const Geometry &g, const VecN &delta, const VecN &delta_star, Vec3 &e);
 /*! Same, reading g.n values from raw arrays (no copy). */
 void taskError(const Geometry &g, const double *delta, const double *delta_star, Vec3 &e);
+
+/*! Closed-loop matrices of section III from the true reduced model \p truth (true extrinsics,
+    readings, n_T) and the estimated one \p est (estimated extrinsics, measured readings, n^_T):
+    Mn = L L^-^ (eq. (29)) and Mp = L P^ L^-^ (eq. (28)). Returns Singular when l^ is too small. */
+Status closedLoop(const Reduced &truth, const Reduced &est, Mat3 &Mp, Mat3 &Mn);
 
 /*! Gershgorin analysis of the symmetric part of M (eq. (16)-(18)). */
 struct Gershgorin {
