@@ -95,10 +95,11 @@ double lValue(const Reduced &r, double *l_scale)
 {
   // eq. (20): l = sum_i n_T . (beta_{i-} m_i x m_{i+})
   double l = 0.0, scale = 0.0;
+  const Vec3 norms = r.m_beta.colwise().norm().transpose();
   for (int i = 0; i < 3; ++i) {
     const int ip = next(i), im = prev(i);
     l += r.beta(im) * r.n_T.dot(r.m_beta.col(i).cross(r.m_beta.col(ip)));
-    scale += std::fabs(r.beta(im)) * r.m_beta.col(i).norm() * r.m_beta.col(ip).norm();
+    scale += std::fabs(r.beta(im)) * norms(i) * norms(ip);
   }
   if (l_scale)
     *l_scale = scale;

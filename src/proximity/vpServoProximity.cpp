@@ -88,8 +88,8 @@ void vpServoProximity::computeControlLaw(const vpColVector &delta, const vpColVe
   const double *at = (m_at == CURRENT) ? delta.data : m_deltaStarK.data();
   int bad = -1;
   K::Status st = K::reduce(g, at, n, m_reduced, &bad);
-  if (st == K::Status::Ok) {
-    // Readings must be finite even when L_e is taken at delta*.
+  if (st == K::Status::Ok && m_at == DESIRED) {
+    // Readings must be finite even when L_e is taken at delta* (reduce() checked them for CURRENT).
     for (int j = 0; j < g.n; ++j)
       if (!std::isfinite(delta.data[j])) {
         st = K::Status::NonFinite;

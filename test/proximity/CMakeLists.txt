@@ -4,3 +4,4 @@ vpprox_add_gtest(test_proximity_array SOURCES testProximityArray.cpp LIBS proxim
 vpprox_add_gtest(test_proximity_servo SOURCES testServoProximity.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_feature SOURCES testFeatureProximityArray.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_stability SOURCES testProximityStability.cpp LIBS proximity)
+vpprox_add_gtest(test_proximity_noalloc SOURCES testServoNoAlloc.cpp LIBS proximity)

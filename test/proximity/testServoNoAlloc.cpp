@@ -1,0 +1,104 @@
+// computeControlLaw(delta, n, v) and the kernel gershgorin() must not allocate on the heap once v
+// has size 6: global operator new is replaced by a counting one in this test binary.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#include <visp_proximity/vpServoProximity.h>
+
+#include "vpProxTestUtils.h"
+
+// ViSP's vpArray2D allocates with malloc/realloc, operator new ends in malloc: count the glibc
+// malloc family itself (forwarding to glibc's __libc_* entry points).
+namespace
+{
+std::atomic<long> g_allocs{0};
+}
+extern "C" {
+void *__libc_malloc(std::size_t);
+void *__libc_calloc(std::size_t, std::size_t);
+void *__libc_realloc(void *, std::size_t);
+void *malloc(std::size_t n)
+{
+  ++g_allocs;
+  return __libc_malloc(n);
+}
+void *calloc(std::size_t n, std::size_t m)
+{
+  ++g_allocs;
+  return __libc_calloc(n, m);
+}
+void *realloc(void *p, std::size_t n)
+{
+  ++g_allocs;
+  return __libc_realloc(p, n);
+}
+}
+
+using namespace vpprox_test;
+
+TEST(ServoNoAlloc, CountingAllocatorWorks)
+{
+  const long before = g_allocs;
+  vpColVector v(6);
+  EXPECT_GT(g_allocs - before, 0);  // the counter sees vpColVector's allocation (malloc)
+  const long before2 = g_allocs;
+  std::unique_ptr<int> p(new int(1));
+  EXPECT_GT(g_allocs - before2, 0);  // and operator new
+}
+
+TEST(ServoNoAlloc, ControlStepDoesNotAllocate)
+{
+  for (const auto &a : {vpProximityArray::paperMinimal(), vpProximityArray::paperRedundant()})
+    for (auto law : {vpServoProximity::CLASSICAL_PSEUDO_INVERSE, vpServoProximity::NEW_GENERALIZED_INVERSE})
+      for (auto at : {vpServoProximity::CURRENT, vpServoProximity::DESIRED})
+        for (int adaptive = 0; adaptive < 2; ++adaptive) {
+          vpServoProximity task(a);
+          task.setDesiredDistance(0.2);
+          task.setControlLaw(law);
+          task.setInteractionMatrixType(at);
+          if (adaptive) {
+            vpAdaptiveGain g;
+            g.initStandard(4.0, 0.4, 30.0);
+            task.setLambda(g);
+          }
+          const vpColVector n = vec3(0.2, 0.97, 0.1).normalize();
+          const vpColVector delta = a.measure(vpPlane(n[0], n[1], n[2], 0.4));
+          vpColVector v(6);
+          vpProximityKernel::Gershgorin gs;
+          const long before = g_allocs;
+          for (int k = 0; k < 100; ++k) {
+            task.computeControlLaw(delta, n, v);
+            vpProximityKernel::Mat3 M = task.L() * task.inverse();
+            vpProximityKernel::gershgorin(M, gs);
+          }
+          EXPECT_EQ(g_allocs - before, 0) << "allocations in the control step";
+        }
+}
+
+TEST(ServoNoAlloc, ReportStepTime)
+{
+  // Informative timing (not a benchmark; bench/ does that): mean time of one control step.
+  const vpProximityArray a = vpProximityArray::paperRedundant();
+  vpServoProximity task(a);
+  task.setDesiredDistance(0.2);
+  const vpColVector n = vec3(0.2, 0.97, 0.1).normalize();
+  const vpColVector delta = a.measure(vpPlane(n[0], n[1], n[2], 0.4));
+  vpColVector v(6);
+  const int N = 200000;
+  double acc = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < N; ++k) {
+    task.computeControlLaw(delta, n, v);
+    acc += v[0];
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / N;
+  std::cout << "[ info ] vpServoProximity::computeControlLaw (redundant, classical): " << us << " us/step"
+            << " (checksum " << acc << ")" << std::endl;
+  EXPECT_TRUE(std::isfinite(acc));
+}
