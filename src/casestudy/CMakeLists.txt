@@ -1,9 +1,9 @@
 # casestudy - internal library of the case-study apps: YAML configuration and its validation,
 # the closed-loop runner, CSV output. Not installed.
 add_library(casestudy STATIC
-  placeholder.cpp
+  vpCaseConfig.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(casestudy PUBLIC proximity sim yaml-cpp)
+target_link_libraries(casestudy PUBLIC proximity sim yaml-cpp PRIVATE Eigen3::Eigen)
 target_compile_definitions(casestudy PUBLIC VPPROX_DATA_DIR="${VPPROX_DATA_DIR}" VPPROX_CONFIG_DIR="${VPPROX_CONFIG_DIR}")
 vpprox_set_warnings(casestudy)

@@ -1,0 +1,211 @@
+# Case studies of J. Thomas & F. Chaumette, "Stability Analysis of Plane-to-Plane Positioning by
+# Proximity-based Control", RA-L 2023, Section IV (Tables I, II, III and case IV).
+#
+# Units: SI (m, s, rad) unless a key ends in _deg. Frames: F_B robot base (x forward, z up),
+# F_E the array frame (Fig. 2: rings parallel to its x-y plane, sensor i at angle alpha_i about z_E
+# from x_E, ring i at height d_i along z_E). Every key is checked when loaded (src/casestudy/
+# vpCaseConfig.cpp): an unknown key, a wrong type or a value out of range is an error naming the
+# file, the key, the value and what is allowed. Any key can be overridden from the command line
+# with --set key=value (e.g. --set control.lambda=0.5, --set cases[1].normal_error_deg=5).
+#
+# These values are fixed across cases: none of them is tuned so that a case shows what the paper
+# shows.
+
+# ---------------------------------------------------------------------------------------------
+# arrays: the proximity arrays (true extrinsics, Table I). Each entry is named (minimal,
+# redundant) and holds:
+#   sensors: list of N sensors (3 <= N <= 16), sensor i of the paper = entry i (1-based):
+#     r:         ring radius (m), 0 <= r <= 1
+#     d:         ring height along z_E (m), |d| <= 1
+#     alpha_deg: sensor angle about z_E from x_E (deg), in [-360, 360]; axis n_S = (cos a, sin a, 0)
+#     ring:      ring index (integer >= 1), used by per-ring alpha offsets (ring_alpha_offset_deg)
+#   C: 3 rows of N numbers, task e = C (delta - delta*) (eq. (9)); optional when N = 3 (then C = I3,
+#      eq. (6)); must have rank 3 (checked by SVD).
+# ---------------------------------------------------------------------------------------------
+arrays:
+  minimal:
+    # Table I, e_m: 1 = 250 deg and 2 = 290 deg on ring 1 (d = 5.5 cm), 3 = 270 deg on ring 2
+    # (d = -5.5 cm), r = 7 cm on both rings.
+    sensors:
+      - {r: 0.07, d: 0.055, alpha_deg: 250, ring: 1}
+      - {r: 0.07, d: 0.055, alpha_deg: 290, ring: 1}
+      - {r: 0.07, d: -0.055, alpha_deg: 270, ring: 2}
+  redundant:
+    # Table I, e_r: 1 = 250, 2 = 290 on ring 1; 3 = 250, 4 = 290 on ring 2; so that eq. (9)'s C
+    # applies as printed.
+    sensors:
+      - {r: 0.07, d: 0.055, alpha_deg: 250, ring: 1}
+      - {r: 0.07, d: 0.055, alpha_deg: 290, ring: 1}
+      - {r: 0.07, d: -0.055, alpha_deg: 250, ring: 2}
+      - {r: 0.07, d: -0.055, alpha_deg: 290, ring: 2}
+    C:
+      - [1, -1, 1, -1]
+      - [1, 1, -1, -1]
+      - [1, 1, 1, 1]
+
+# ---------------------------------------------------------------------------------------------
+# cases: list of the cases; each entry:
+#   id:               positive integer, unique (1..4 here)
+#   name:             short name [a-z0-9_-], used in output file names
+#   description:      one sentence (free text)
+#   normal_error_deg: theta (deg), |theta| < 90: the estimated normal is n^_T = R_z(theta) n_T,
+#                     n_T the true unit normal in F_E at each step, R_z about z_E (Section IV-B)
+#   model_errors:     per array name (optional; an array not listed has an exact model):
+#     alpha_offset_deg:      one offset per sensor (deg, |offset| <= 180): alpha^_i = alpha_i + offset_i
+#     ring_alpha_offset_deg: alternatively one offset per ring (deg), given to all its sensors
+#                            (at most one of the two; neither means 0)
+#     r_scale:               r^_i = r_scale r_i (0 < r_scale <= 10, default 1)
+#     d_scale:               d^_i = d_scale d_i (0 < d_scale <= 10, default 1)
+# The estimated model's readings are the measured (noisy) ones; the true model's are the
+# noise-free ones (used for the closed-loop matrices M_p, M_n of eq. (28)-(29) and the criterion
+# min{O_i - rho_i} of eq. (18), (33), (37)).
+# ---------------------------------------------------------------------------------------------
+cases:
+  - id: 1
+    name: perfect
+    description: "Case I (Section IV-A): perfect model."
+    normal_error_deg: 0
+    model_errors:
+      minimal:   {alpha_offset_deg: [0, 0, 0], r_scale: 1.0, d_scale: 1.0}
+      redundant: {alpha_offset_deg: [0, 0, 0, 0], r_scale: 1.0, d_scale: 1.0}
+  - id: 2
+    name: all_errors
+    description: "Case II (Section IV-B, Table II): errors on all parameters."
+    normal_error_deg: 10
+    model_errors:
+      # +10 deg on ring 1 (sensors 1, 2), -10 deg on ring 2 (sensor 3, or 3 and 4).
+      minimal:   {alpha_offset_deg: [10, 10, -10], r_scale: 1.2, d_scale: 1.2}
+      redundant: {alpha_offset_deg: [10, 10, -10, -10], r_scale: 1.2, d_scale: 1.2}
+  - id: 3
+    name: extrinsic_errors
+    description: "Case III (Section IV-C, Table III): errors on the extrinsic parameters only."
+    normal_error_deg: 0
+    model_errors:
+      minimal:   {alpha_offset_deg: [18, 18, -18], r_scale: 1.2, d_scale: 1.2}
+      redundant: {alpha_offset_deg: [18, 18, -18, -18], r_scale: 1.2, d_scale: 1.2}
+  - id: 4
+    name: normal_error
+    description: "Case IV (Section IV-D): surface normal error only, exact extrinsics."
+    normal_error_deg: 27
+    model_errors:
+      minimal:   {alpha_offset_deg: [0, 0, 0], r_scale: 1.0, d_scale: 1.0}
+      redundant: {alpha_offset_deg: [0, 0, 0, 0], r_scale: 1.0, d_scale: 1.0}
+
+# ---------------------------------------------------------------------------------------------
+# control:
+#   lambda:      gain, > 0 (Section IV: 0.8 for both laws)
+#   laws:        list of laws run for every case and array: classical (v = -lambda L^+ e, eq. (12),
+#                (19)) and/or new (v = -lambda L^- e, Section III-B); non-empty, no repeats
+#   period_s:    control period (s), >= robot.physics_dt_s and a multiple of it, <= 0.1.
+#                100 Hz: a usual rate for time-of-flight proximity sensors and a Panda velocity
+#                interface; lambda * period = 0.008 << 1, so the discrete loop behaves like the
+#                continuous law the paper analyses.
+#   duration_s:  length of one run (s), > 0 and >= period_s. 10 s = 8 time constants 1/lambda:
+#                exp(-8) = 3e-4 of the initial error, far below the 5 mm noise.
+#   interaction: where L_e is evaluated: current (at the current readings and normal estimate, as
+#                in the paper), desired, or mean
+# ---------------------------------------------------------------------------------------------
+control:
+  lambda: 0.8
+  laws: [classical, new]
+  period_s: 0.01
+  duration_s: 10.0
+  interaction: current
+
+# ---------------------------------------------------------------------------------------------
+# sensors: the simulated readings
+#   noise_amplitude_m: a >= 0 (m), each measured reading gets uniform noise in [-a, a]
+#                      (Section IV: 5 mm)
+#   max_range_m:       readings farther than this are lost (m), > desired.distance_m, <= 10.
+#                      1 m: above the 50 cm initial readings, typical of time-of-flight sensors.
+#   sampling_period_s: a new reading every sampling period (s), > 0, a multiple of
+#                      robot.physics_dt_s; equal to the control period (one reading per step)
+#   latency_s:         delay between a measurement and its use (s), >= 0, a multiple of
+#                      robot.physics_dt_s, < control.duration_s; the paper models none
+#   seed:              seed of the noise generator (std::mt19937), integer in [0, 4294967295]
+# ---------------------------------------------------------------------------------------------
+sensors:
+  noise_amplitude_m: 0.005
+  max_range_m: 1.0
+  sampling_period_s: 0.01
+  latency_s: 0.0
+  seed: 1
+
+# ---------------------------------------------------------------------------------------------
+# desired: the desired pose (Section IV): F_E parallel to the plane, its origin at distance_m
+# from it along F_E's y axis (the plane is y_E = -distance_m, n_T = (0, 1, 0) in F_E); the desired
+# readings delta* follow from the array's true extrinsics.
+#   distance_m: > 0 (m), < sensors.max_range_m
+# ---------------------------------------------------------------------------------------------
+desired:
+  distance_m: 0.20
+
+# ---------------------------------------------------------------------------------------------
+# scene: the planar target, a box, in the base frame F_B.
+#   target.position_m: centre of the sensed face in F_B (m), finite, |.| <= 3
+#   target.size_m:     (thickness along x_T, width along y_T, height along z_T) (m), each in (0, 5]
+#   target.tilt_deg:   rotation of the target about the base y axis (deg, |tilt| < 90): F_T =
+#                      Trans(position_m) R_y(tilt). The sensed face is the -x_T face, facing the
+#                      robot, outward normal in F_B (-cos tilt, 0, sin tilt): tilt 0 is a vertical
+#                      wall facing the robot, tilt 30 leans its top away from the robot so that
+#                      the face looks 30 deg upward (Section IV: "a planar target at an orientation
+#                      of 30 deg wrt. the lateral axis of the base frame").
+# The face centre (0.85, 0, 0.40) puts the desired pose (20 cm in front of the face, at
+# (0.68, 0, 0.50)) and a pose with 50 cm readings (about (0.42, 0, 0.65)) well inside the Panda's
+# workspace; the 0.8 m x 0.8 m face keeps every ray on it (spread about 0.4 m at 50 cm) and its
+# lower edge above the floor (z = 0.05).
+# ---------------------------------------------------------------------------------------------
+scene:
+  target:
+    position_m: [0.85, 0.0, 0.40]
+    size_m: [0.02, 0.8, 0.8]
+    tilt_deg: 30
+
+# ---------------------------------------------------------------------------------------------
+# robot: the Franka Emika Panda
+#   model_file:          robot description, relative to the repository root
+#   q0_rad:              initial joint configuration (7 values, rad), each within the Panda's
+#                        joint limits (Franka documentation, see data/panda.yaml)
+#   mount.translation_m: origin of F_E in the flange frame (m), |.| <= 0.5
+#   mount.rxyz_deg:      rotation flange -> F_E, R = Rx(a) Ry(b) Rz(c) (deg, ViSP vpRxyzVector);
+#                        Rx(-90) gives y_E = -z_flange, so the sensors (alpha 250-290 deg, i.e.
+#                        along -y_E) look along the flange axis z, and z_E (ring axis) = y_flange
+#   physics_dt_s:        physics step (s), in (0, 0.01]; 1 ms (FrankaSim: 1-3 ms)
+#   solver_iterations:   constraint solver iterations per physics step, integer in [1, 1000]
+#                        (50: joint velocity tracking error ~1e-7 rad/s at 1 ms, reference doc)
+# ---------------------------------------------------------------------------------------------
+robot:
+  model_file: data/panda.yaml
+  # TODO(lead): placeholder, to be computed with the simulator so that the readings are near
+  # 50 cm (Section IV) with F_E not parallel to the plane. Do not tune it per case.
+  q0_rad: [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785]
+  mount:
+    translation_m: [0.0, 0.0, 0.05]
+    rxyz_deg: [-90, 0, 0]
+  physics_dt_s: 0.001
+  solver_iterations: 50
+
+# ---------------------------------------------------------------------------------------------
+# stop: how a run is classified (always on the noise-free task error |e| = ||C (delta - delta*)||
+# from the true readings)
+#   convergence_threshold_m: converged when |e| < threshold (m, > 0) ...
+#   convergence_hold_s:      ... during the last hold seconds of the run (s, > 0, <= duration_s);
+#                            5 mm = the noise amplitude, held 1 s = 100 control steps
+#   divergence_factor:       diverged when |e| > factor |e(0)| (> 1), or when a true reading is
+#                            lost (out of range) or the robot reaches a joint limit; a divergence
+#                            ends the run
+#   end_on_convergence:      true: end the run once converged; false: run control.duration_s
+#                            (figures span the whole duration)
+# ---------------------------------------------------------------------------------------------
+stop:
+  convergence_threshold_m: 0.005
+  convergence_hold_s: 1.0
+  divergence_factor: 3.0
+  end_on_convergence: false
+
+# ---------------------------------------------------------------------------------------------
+# output:
+#   dir: folder of the CSV files and plots, relative to the working directory (non-empty)
+# ---------------------------------------------------------------------------------------------
+output:
+  dir: results
