@@ -2,6 +2,7 @@
 # Bullet stays inside: no Bullet header in include/visp_proximity/sim.
 add_library(sim
   vpPandaModel.cpp
+  vpRobotPandaSim.cpp
   vpSceneRenderer.cpp
 )
 add_library(visp_proximity::sim ALIAS sim)

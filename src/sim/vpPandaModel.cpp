@@ -125,6 +125,7 @@ vpPandaModel::vpPandaModel(const vpPandaModelData &data) : m_data(data)
                                                              " must be < limits.q_max" + j + " = " + num(m_data.qMax[i]));
     requirePositive(m_data.qdotMax[i], "limits.qdot_max" + j);
     requirePositive(m_data.tauMax[i], "limits.tau_max" + j);
+    requirePositive(m_data.qddotMax[i], "limits.qddot_max" + j);
     const vpPandaLinkInertia &L = m_data.links[i];
     const std::string lk = "links" + j;
     requirePositive(L.mass, lk + ".mass");
@@ -192,6 +193,7 @@ vpPandaModel vpPandaModel::load(const std::string &yamlFile)
   d.qMax = y.vec<7>(lim, "q_max", "limits");
   d.qdotMax = y.vec<7>(lim, "qdot_max", "limits");
   d.tauMax = y.vec<7>(lim, "tau_max", "limits");
+  d.qddotMax = y.vec<7>(lim, "qddot_max", "limits");
   d.vMax = y.number(lim, "v_max", "limits");
   d.wMax = y.number(lim, "w_max", "limits");
 

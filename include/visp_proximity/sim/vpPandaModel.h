@@ -47,6 +47,7 @@ struct vpPandaModelData {
   std::array<double, 7> qMin{};        //!< rad
   std::array<double, 7> qMax{};        //!< rad
   std::array<double, 7> qdotMax{};     //!< rad/s
+  std::array<double, 7> qddotMax{};    //!< rad/s^2 (used to brake before the joint limits)
   std::array<double, 7> tauMax{};      //!< Nm
   double vMax{0.0};                    //!< Cartesian translation limit (m/s)
   double wMax{0.0};                    //!< Cartesian rotation limit (rad/s)

@@ -57,9 +57,11 @@ struct vpRobotPandaSimParams {
      pseudo-inverse, unless sigma_min(fJe) < singularValueThreshold, see vpRobotPandaSimParams);
      the twist is re-solved at every physics step, so it is held constant in its frame;
   2. qdot* is scaled as a whole so that |qdot*_i| <= qdot_max_i;
-  3. joint-limit blocking: a joint whose command would take it beyond [q_min, q_max] within this
-     step is commanded exactly to its limit (and to 0 once there); jointLimitReached() then returns
-     its index. The other joints keep their command, so the F_E twist is no longer the commanded
+  3. joint-limit blocking: the command of joint i toward its limit is clamped to
+     min(sqrt(2 qddot_max_i d_i), d_i / dt), d_i the distance to the limit: the largest speed from
+     which the joint can still stop at the limit with its maximum deceleration, and 0 once there.
+     jointLimitReached() then returns its index (so the runner sees the limit coming, while
+     braking, before it is touched). The other joints keep their command, so the F_E twist is no longer the commanded
      one (the caller is expected to stop). A btMultiBodyJointLimitConstraint per joint backs this up;
   4. one btMultiBodyJointMotor per joint tracks qdot* with max impulse tau_max * dt, so the motor
      torque never exceeds tau_max (gravity is held by the same motors, as the real robot's

@@ -1,0 +1,703 @@
+#include <visp_proximity/sim/vpRobotPandaSim.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <btBulletCollisionCommon.h>
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <visp3/core/vpPoseVector.h>
+
+#include <visp_proximity/sim/vpSimException.h>
+
+#include "vpSimCollisionGroups.h"
+
+namespace
+{
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Vec7 = Eigen::Matrix<double, 7, 1>;
+using Mat67 = Eigen::Matrix<double, 6, 7>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+std::string num(double v)
+{
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+btTransform toBt(const Eigen::Matrix3d &R, const Eigen::Vector3d &t)
+{
+  return btTransform(btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                     btVector3(t(0), t(1), t(2)));
+}
+
+btTransform toBt(const vpHomogeneousMatrix &M)
+{
+  return btTransform(btMatrix3x3(M[0][0], M[0][1], M[0][2], M[1][0], M[1][1], M[1][2], M[2][0], M[2][1], M[2][2]),
+                     btVector3(M[0][3], M[1][3], M[2][3]));
+}
+
+vpHomogeneousMatrix toVp(const btTransform &T)
+{
+  vpHomogeneousMatrix M;
+  const btMatrix3x3 &R = T.getBasis();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      M[i][j] = R[i][j];
+    M[i][3] = T.getOrigin()[i];
+  }
+  return M;
+}
+
+vpHomogeneousMatrix toVp(const Eigen::Matrix3d &R, const Eigen::Vector3d &t)
+{
+  vpHomogeneousMatrix M;
+  for (unsigned i = 0; i < 3; ++i) {
+    for (unsigned j = 0; j < 3; ++j)
+      M[i][j] = R(i, j);
+    M[i][3] = t(i);
+  }
+  return M;
+}
+
+// Rotation whose z axis is the unit vector a.
+Eigen::Matrix3d zTo(const Eigen::Vector3d &a)
+{
+  Eigen::Vector3d x = (std::fabs(a.x()) < 0.9) ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  x = (x - x.dot(a) * a).normalized();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = a.cross(x);
+  R.col(2) = a;
+  return R;
+}
+
+void checkFinite(const vpColVector &v, unsigned size, const std::string &what)
+{
+  if (v.size() != size)
+    throw vpSimException(vpSimException::badDimension,
+                         what + " has size " + std::to_string(v.size()) + ", expected " + std::to_string(size));
+  for (unsigned i = 0; i < size; ++i)
+    if (!std::isfinite(v[i]))
+      throw vpSimException(vpSimException::badParameter, what + "[" + std::to_string(i) + "] = " + num(v[i]) + " is not finite");
+}
+}  // namespace
+
+struct vpRobotPandaSim::Impl {
+  enum class Mode { Joint, EndEffector, Reference };
+
+  vpPandaModel model;
+  vpRobotPandaSimParams params;
+
+  // Bullet objects, declared in construction order (destroyed in reverse after removal from the world).
+  std::unique_ptr<btDefaultCollisionConfiguration> config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btMultiBody> mb;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::array<std::unique_ptr<btMultiBodyJointMotor>, 7> motors;
+  std::array<std::unique_ptr<btMultiBodyJointLimitConstraint>, 7> limits;
+  std::array<btTransform, 7> comMdh;  // DH frame i+1 in the COM frame of Bullet link i
+  // target
+  std::unique_ptr<btTriangleMesh> targetMesh;
+  std::unique_ptr<btCollisionShape> targetShape;
+  std::unique_ptr<btCollisionObject> targetObject;
+  vpHomogeneousMatrix fMt;
+  double targetW{0.0}, targetH{0.0};
+
+  // state and command
+  vpHomogeneousMatrix flMe;
+  Eigen::Matrix3d flRe{Eigen::Matrix3d::Identity()};
+  Eigen::Vector3d flTe{Eigen::Vector3d::Zero()};
+  Mode mode{Mode::Joint};
+  Vec7 qdotCommand{Vec7::Zero()};  // JOINT_STATE command (saturated)
+  Vec6 twistCommand{Vec6::Zero()}; // Cartesian command (saturated), in F_E or F_0
+  double cartesianScale{1.0};
+  double lastScale{1.0};
+  Vec7 lastTargets{Vec7::Zero()};
+  std::optional<int> limitReached;
+  std::optional<double> sigmaMin;
+  bool nearSingular{false};
+  unsigned long long steps{0};
+
+  // scratch (no allocation per step)
+  vpPandaPoses poses;
+  Mat67 J;
+
+  Impl(const vpPandaModel &m, const vpRobotPandaSimParams &p) : model(m), params(p) {}
+
+  ~Impl()
+  {
+    if (!world)
+      return;
+    removeTarget();
+    for (auto &c : limits)
+      if (c)
+        world->removeMultiBodyConstraint(c.get());
+    for (auto &c : motors)
+      if (c)
+        world->removeMultiBodyConstraint(c.get());
+    for (auto &c : colliders)
+      world->removeCollisionObject(c.get());
+    if (mb)
+      world->removeMultiBody(mb.get());
+  }
+
+  void removeTarget()
+  {
+    if (targetObject)
+      world->removeCollisionObject(targetObject.get());
+    targetObject.reset();
+    targetShape.reset();
+    targetMesh.reset();
+  }
+
+  void readJoints(double *q, double *qd) const
+  {
+    for (int i = 0; i < 7; ++i) {
+      q[i] = mb->getJointPos(i);
+      if (qd)
+        qd[i] = mb->getJointVel(i);
+    }
+  }
+
+  void build();
+  void updateTransforms()
+  {
+    btAlignedObjectArray<btQuaternion> scratchQ;
+    btAlignedObjectArray<btVector3> scratchM;
+    mb->forwardKinematics(scratchQ, scratchM);
+    mb->updateCollisionObjectWorldTransforms(scratchQ, scratchM);
+    world->updateAabbs();
+  }
+  void computeTargets(const double *q, Vec7 &targets);
+};
+
+void vpRobotPandaSim::Impl::build()
+{
+  const vpPandaModelData &d = model.data();
+  config = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
+  broadphase = std::make_unique<btDbvtBroadphase>();
+  solver = std::make_unique<btMultiBodyConstraintSolver>();
+  world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get());
+  world->setGravity(btVector3(0, 0, -params.gravity));
+  world->getSolverInfo().m_numIterations = params.solverIterations;
+
+  mb = std::make_unique<btMultiBody>(7, 0.0, btVector3(0, 0, 0), true, false);
+  mb->setBaseWorldTransform(btTransform::getIdentity());
+
+  // Zero-configuration DH frames (F_0 .. F_7) in F_0.
+  const double qzero[7] = {0, 0, 0, 0, 0, 0, 0};
+  vpPandaPoses P0;
+  model.computePoses(qzero, P0);
+
+  // COM frames: principal axes of each link's inertia (Bullet needs a diagonal inertia).
+  std::array<Eigen::Matrix3d, 8> Rc;  // world rotation of the Bullet frame at q = 0 (0 = base)
+  std::array<Eigen::Vector3d, 8> tc;
+  Rc[0].setIdentity();
+  tc[0].setZero();
+  for (int i = 0; i < 7; ++i) {
+    const vpPandaLinkInertia &L = d.links[i];
+    Eigen::Matrix3d I;
+    I << L.inertia[0], L.inertia[3], L.inertia[4], L.inertia[3], L.inertia[1], L.inertia[5], L.inertia[4], L.inertia[5],
+        L.inertia[2];
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+    Eigen::Matrix3d dhRcom = es.eigenvectors();
+    if (dhRcom.determinant() < 0)
+      dhRcom.col(2) = -dhRcom.col(2);
+    const Eigen::Vector3d principal = es.eigenvalues();
+    const Eigen::Vector3d dhTcom(L.com[0], L.com[1], L.com[2]);
+    Rc[i + 1] = P0.R[i + 1] * dhRcom;
+    tc[i + 1] = P0.t[i + 1] + P0.R[i + 1] * dhTcom;
+    comMdh[i] = toBt(dhRcom, dhTcom).inverse();
+
+    const Eigen::Matrix3d rotParentToThis = Rc[i + 1].transpose() * Rc[i];
+    btQuaternion quat;
+    toBt(rotParentToThis, Eigen::Vector3d::Zero()).getBasis().getRotation(quat);
+    const Eigen::Vector3d axis = dhRcom.transpose() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d pivot = P0.t[i + 1];  // on joint i's axis
+    const Eigen::Vector3d parentComToPivot = Rc[i].transpose() * (pivot - tc[i]);
+    const Eigen::Vector3d pivotToCom = dhRcom.transpose() * dhTcom;
+    mb->setupRevolute(i, L.mass, btVector3(principal(0), principal(1), principal(2)), i - 1, quat,
+                      btVector3(axis(0), axis(1), axis(2)),
+                      btVector3(parentComToPivot(0), parentComToPivot(1), parentComToPivot(2)),
+                      btVector3(pivotToCom(0), pivotToCom(1), pivotToCom(2)), true);
+  }
+  mb->finalizeMultiDof();
+  mb->setLinearDamping(0.0);  // Bullet's default 0.04 would act as an unmodelled friction
+  mb->setAngularDamping(0.0);
+  mb->setUseGyroTerm(true);
+  mb->setHasSelfCollision(false);
+  mb->setCanSleep(false);
+  world->addMultiBody(mb.get());
+
+  // Colliders: capsules per link in the link's Bullet (COM) frame.
+  const int robotMask = params.robotTargetContact ? vpSimCollision::kTarget : 0;
+  for (int link = 0; link <= 7; ++link) {
+    auto compound = std::make_unique<btCompoundShape>();
+    for (const vpPandaCapsule &c : d.capsules) {
+      if (c.link != link)
+        continue;
+      auto cap = std::make_unique<btCapsuleShapeZ>(c.radius, c.length);
+      const Eigen::Vector3d a(c.axis[0], c.axis[1], c.axis[2]);
+      const btTransform dhMcap = toBt(zTo(a), Eigen::Vector3d(c.center[0], c.center[1], c.center[2]));
+      const btTransform local = (link == 0) ? dhMcap : comMdh[link - 1] * dhMcap;
+      compound->addChildShape(local, cap.get());
+      shapes.push_back(std::move(cap));
+    }
+    if (compound->getNumChildShapes() == 0)
+      continue;
+    auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), link - 1);
+    col->setCollisionShape(compound.get());
+    if (link == 0) {
+      col->setWorldTransform(btTransform::getIdentity());
+      mb->setBaseCollider(col.get());
+    } else {
+      mb->getLink(link - 1).m_collider = col.get();
+    }
+    world->addCollisionObject(col.get(), vpSimCollision::kRobot, robotMask);
+    shapes.push_back(std::move(compound));
+    colliders.push_back(std::move(col));
+  }
+
+  for (int i = 0; i < 7; ++i) {
+    motors[i] = std::make_unique<btMultiBodyJointMotor>(mb.get(), i, 0.0, d.tauMax[i] * params.dt);
+    world->addMultiBodyConstraint(motors[i].get());
+    limits[i] = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), i, d.qMin[i], d.qMax[i]);
+    world->addMultiBodyConstraint(limits[i].get());
+  }
+}
+
+// Steps 1-3 of the class description: command -> joint velocity targets.
+void vpRobotPandaSim::Impl::computeTargets(const double *q, Vec7 &targets)
+{
+  const vpPandaModelData &d = model.data();
+  if (mode == Mode::Joint) {
+    targets = qdotCommand;
+  } else {
+    model.computePoses(q, poses);
+    const Eigen::Vector3d fPe = poses.t[8] + poses.R[8] * flTe;
+    vpPandaModel::computeJacobian(poses, fPe, J);
+    Vec6 fv = twistCommand;
+    if (mode == Mode::EndEffector) {
+      const Eigen::Matrix3d fRe = poses.R[8] * flRe;
+      fv.head<3>() = fRe * twistCommand.head<3>();
+      fv.tail<3>() = fRe * twistCommand.tail<3>();
+    }
+    const Mat6 A = J * J.transpose();
+    const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    const double smin = std::sqrt(std::max(0.0, lmin));
+    sigmaMin = smin;
+    double lambda2 = 0.0;
+    nearSingular = smin < params.singularValueThreshold;
+    if (nearSingular) {
+      const double r = smin / params.singularValueThreshold;
+      lambda2 = (1.0 - r * r) * params.maxDamping * params.maxDamping;
+    }
+    Mat6 Ad = A;
+    Ad.diagonal().array() += lambda2;
+    targets = J.transpose() * Ad.ldlt().solve(fv);
+  }
+  // Joint velocity limits: scale the whole vector.
+  double s = 1.0;
+  for (int i = 0; i < 7; ++i) {
+    const double a = std::fabs(targets(i));
+    if (a > d.qdotMax[i])
+      s = std::min(s, d.qdotMax[i] / a);
+  }
+  if (!std::isfinite(targets.sum()))
+    throw vpSimException(vpSimException::badState, "vpRobotPandaSim: non-finite joint velocity command");
+  targets *= s;
+  lastScale = s * (mode == Mode::Joint ? 1.0 : cartesianScale);
+  // Joint position limits: block the joint at its limit.
+  limitReached.reset();
+  const double dt = params.dt;
+  for (int i = 0; i < 7; ++i) {
+    // Largest speed toward the limit from which the joint can stop at it with its maximum
+    // deceleration qddot_max (v^2 = 2 a distance), and never more than the distance in one step.
+    const double dUp = std::max(0.0, d.qMax[i] - q[i]), dDown = std::max(0.0, q[i] - d.qMin[i]);
+    const double hi = std::min(std::sqrt(2.0 * d.qddotMax[i] * dUp), dUp / dt);
+    const double lo = -std::min(std::sqrt(2.0 * d.qddotMax[i] * dDown), dDown / dt);
+    if (targets(i) > hi || targets(i) < lo) {
+      targets(i) = std::clamp(targets(i), lo, hi);
+      if (!limitReached)
+        limitReached = i;
+    }
+  }
+}
+
+vpRobotPandaSim::vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSimParams &params)
+  : m_impl(std::make_unique<Impl>(model, params))
+{
+  if (!(std::isfinite(params.dt) && params.dt > 0.0 && params.dt <= 0.01))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::dt = " + num(params.dt) + " s, allowed (0, 0.01]");
+  if (params.solverIterations < 1 || params.solverIterations > 10000)
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::solverIterations = " +
+                                                           std::to_string(params.solverIterations) + ", allowed [1, 10000]");
+  if (!(std::isfinite(params.gravity) && params.gravity >= 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::gravity = " + num(params.gravity) + ", must be finite and >= 0");
+  if (!(std::isfinite(params.singularValueThreshold) && params.singularValueThreshold > 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::singularValueThreshold = " +
+                                                           num(params.singularValueThreshold) + ", must be finite and > 0");
+  if (!(std::isfinite(params.maxDamping) && params.maxDamping >= 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::maxDamping = " + num(params.maxDamping) + ", must be finite and >= 0");
+  if (!(std::isfinite(params.targetThickness) && params.targetThickness > 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::targetThickness = " + num(params.targetThickness) + ", must be > 0");
+  m_impl->build();
+  setPosition(vpPandaModel::getQNeutral());
+}
+
+vpRobotPandaSim::~vpRobotPandaSim() = default;
+
+const vpPandaModel &vpRobotPandaSim::getModel() const { return m_impl->model; }
+const vpRobotPandaSimParams &vpRobotPandaSim::getParams() const { return m_impl->params; }
+
+void vpRobotPandaSim::setPosition(const vpColVector &q)
+{
+  vpPandaModel::checkJoints(q, "vpRobotPandaSim::setPosition q");
+  const vpPandaModelData &d = m_impl->model.data();
+  for (unsigned i = 0; i < 7; ++i)
+    if (q[i] < d.qMin[i] || q[i] > d.qMax[i])
+      throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setPosition q[" + std::to_string(i) + "] = " +
+                                                             num(q[i]) + " rad, allowed [" + num(d.qMin[i]) + ", " + num(d.qMax[i]) + "]");
+  for (int i = 0; i < 7; ++i) {
+    m_impl->mb->setJointPos(i, q[i]);
+    m_impl->mb->setJointVel(i, 0.0);
+  }
+  m_impl->mode = Impl::Mode::Joint;
+  m_impl->qdotCommand.setZero();
+  m_impl->limitReached.reset();
+  m_impl->updateTransforms();
+}
+
+void vpRobotPandaSim::set_flMe(const vpHomogeneousMatrix &flMe)
+{
+  for (unsigned i = 0; i < 3; ++i)
+    for (unsigned j = 0; j < 4; ++j)
+      if (!std::isfinite(flMe[i][j]))
+        throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::set_flMe: entry (" + std::to_string(i) + "," +
+                                                               std::to_string(j) + ") is not finite");
+  if (!flMe.isAnHomogeneousMatrix(1e-9))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::set_flMe: not a rigid transform (rotation not orthonormal)");
+  m_impl->flMe = flMe;
+  for (unsigned i = 0; i < 3; ++i) {
+    for (unsigned j = 0; j < 3; ++j)
+      m_impl->flRe(i, j) = flMe[i][j];
+    m_impl->flTe(i) = flMe[i][3];
+  }
+}
+
+const vpHomogeneousMatrix &vpRobotPandaSim::get_flMe() const { return m_impl->flMe; }
+
+void vpRobotPandaSim::setVelocity(const vpRobot::vpControlFrameType frame, const vpColVector &vel)
+{
+  Impl &I = *m_impl;
+  const vpPandaModelData &d = I.model.data();
+  switch (frame) {
+  case vpRobot::JOINT_STATE:
+    checkFinite(vel, 7, "vpRobotPandaSim::setVelocity(JOINT_STATE) qdot");
+    for (int i = 0; i < 7; ++i)
+      I.qdotCommand(i) = vel[static_cast<unsigned>(i)];
+    I.mode = Impl::Mode::Joint;
+    I.cartesianScale = 1.0;
+    break;
+  case vpRobot::END_EFFECTOR_FRAME:
+  case vpRobot::REFERENCE_FRAME: {
+    checkFinite(vel, 6, frame == vpRobot::END_EFFECTOR_FRAME ? "vpRobotPandaSim::setVelocity(END_EFFECTOR_FRAME) v"
+                                                             : "vpRobotPandaSim::setVelocity(REFERENCE_FRAME) v");
+    Vec6 v;
+    for (int i = 0; i < 6; ++i)
+      v(i) = vel[static_cast<unsigned>(i)];
+    const double nv = v.head<3>().norm(), nw = v.tail<3>().norm();
+    double s = 1.0;
+    if (nv > d.vMax)
+      s = std::min(s, d.vMax / nv);
+    if (nw > d.wMax)
+      s = std::min(s, d.wMax / nw);
+    I.twistCommand = s * v;
+    I.cartesianScale = s;
+    I.mode = (frame == vpRobot::END_EFFECTOR_FRAME) ? Impl::Mode::EndEffector : Impl::Mode::Reference;
+    break;
+  }
+  default:
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setVelocity: frame " + std::to_string(static_cast<int>(frame)) +
+                                                           " not supported (JOINT_STATE, END_EFFECTOR_FRAME, REFERENCE_FRAME)");
+  }
+  I.lastScale = I.cartesianScale;
+}
+
+double vpRobotPandaSim::getCommandScale() const { return m_impl->lastScale; }
+
+vpColVector vpRobotPandaSim::getJointVelocityCommand() const
+{
+  vpColVector v(7);
+  for (unsigned i = 0; i < 7; ++i)
+    v[i] = m_impl->lastTargets(static_cast<int>(i));
+  return v;
+}
+
+void vpRobotPandaSim::step()
+{
+  Impl &I = *m_impl;
+  double q[7];
+  I.readJoints(q, nullptr);
+  I.computeTargets(q, I.lastTargets);
+  for (int i = 0; i < 7; ++i)
+    I.motors[i]->setVelocityTarget(I.lastTargets(i), 1.0);
+  I.world->stepSimulation(I.params.dt, 0, I.params.dt);
+  ++I.steps;
+}
+
+void vpRobotPandaSim::step(unsigned int n)
+{
+  for (unsigned int k = 0; k < n; ++k)
+    step();
+}
+
+double vpRobotPandaSim::getTime() const { return static_cast<double>(m_impl->steps) * m_impl->params.dt; }
+unsigned long long vpRobotPandaSim::getStepCount() const { return m_impl->steps; }
+
+void vpRobotPandaSim::getPosition(const vpRobot::vpControlFrameType frame, vpColVector &position) const
+{
+  if (frame == vpRobot::JOINT_STATE) {
+    position.resize(7, false);
+    m_impl->readJoints(position.data, nullptr);
+  } else if (frame == vpRobot::END_EFFECTOR_FRAME || frame == vpRobot::REFERENCE_FRAME) {
+    position = vpColVector(vpPoseVector(get_fMe()));
+  } else {
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::getPosition: frame " + std::to_string(static_cast<int>(frame)) + " not supported");
+  }
+}
+
+vpHomogeneousMatrix vpRobotPandaSim::get_fMe() const { return get_fMflange() * m_impl->flMe; }
+
+vpHomogeneousMatrix vpRobotPandaSim::get_fMflange() const
+{
+  double q[7];
+  m_impl->readJoints(q, nullptr);
+  vpPandaPoses P;
+  m_impl->model.computePoses(q, P);
+  return toVp(P.R[8], P.t[8]);
+}
+
+void vpRobotPandaSim::getVelocity(const vpRobot::vpControlFrameType frame, vpColVector &velocity) const
+{
+  double q[7], qd[7];
+  m_impl->readJoints(q, qd);
+  vpColVector vqd(7);
+  for (unsigned i = 0; i < 7; ++i)
+    vqd[i] = qd[i];
+  if (frame == vpRobot::JOINT_STATE)
+    velocity = vqd;
+  else if (frame == vpRobot::END_EFFECTOR_FRAME)
+    velocity = get_eJe() * vqd;
+  else if (frame == vpRobot::REFERENCE_FRAME)
+    velocity = get_fJe() * vqd;
+  else
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::getVelocity: frame " + std::to_string(static_cast<int>(frame)) + " not supported");
+}
+
+vpMatrix vpRobotPandaSim::get_fJe() const
+{
+  vpColVector q;
+  getPosition(vpRobot::JOINT_STATE, q);
+  return get_fJe(q);
+}
+vpMatrix vpRobotPandaSim::get_eJe() const
+{
+  vpColVector q;
+  getPosition(vpRobot::JOINT_STATE, q);
+  return get_eJe(q);
+}
+vpMatrix vpRobotPandaSim::get_fJe(const vpColVector &q) const { return m_impl->model.get_fJe(q, m_impl->flMe); }
+vpMatrix vpRobotPandaSim::get_eJe(const vpColVector &q) const { return m_impl->model.get_eJe(q, m_impl->flMe); }
+
+vpColVector vpRobotPandaSim::getMotorTorques() const
+{
+  vpColVector tau(7);
+  for (unsigned i = 0; i < 7; ++i)
+    tau[i] = m_impl->motors[i]->getAppliedImpulse(0) / m_impl->params.dt;
+  return tau;
+}
+
+std::optional<int> vpRobotPandaSim::jointLimitReached() const { return m_impl->limitReached; }
+std::optional<double> vpRobotPandaSim::getSmallestSingularValue() const { return m_impl->sigmaMin; }
+bool vpRobotPandaSim::isNearSingularity() const { return m_impl->nearSingular; }
+
+std::vector<vpHomogeneousMatrix> vpRobotPandaSim::getBulletLinkPoses() const
+{
+  std::vector<vpHomogeneousMatrix> out(9);
+  out[0] = toVp(m_impl->mb->getBaseWorldTransform());
+  for (int i = 0; i < 7; ++i) {
+    const btMultiBodyLinkCollider *col = m_impl->mb->getLink(i).m_collider;
+    if (!col)
+      throw vpSimException(vpSimException::badState, "vpRobotPandaSim: link " + std::to_string(i + 1) + " has no collider");
+    out[static_cast<std::size_t>(i) + 1] = toVp(col->getWorldTransform() * m_impl->comMdh[i]);
+  }
+  const vpPandaDH &fl = m_impl->model.data().flange;
+  out[8] = out[7] * vpHomogeneousMatrix(0, 0, 0, fl.alpha, 0, 0) * vpHomogeneousMatrix(fl.a, 0, fl.d, 0, 0, 0);
+  return out;
+}
+
+void vpRobotPandaSim::setTarget(const vpHomogeneousMatrix &fMt, double width, double height)
+{
+  if (!(std::isfinite(width) && width > 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setTarget width = " + num(width) + " m, must be finite and > 0");
+  if (!(std::isfinite(height) && height > 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setTarget height = " + num(height) + " m, must be finite and > 0");
+  for (unsigned i = 0; i < 3; ++i)
+    for (unsigned j = 0; j < 4; ++j)
+      if (!std::isfinite(fMt[i][j]))
+        throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setTarget fMt entry (" + std::to_string(i) + "," +
+                                                               std::to_string(j) + ") is not finite");
+  if (!fMt.isAnHomogeneousMatrix(1e-9))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setTarget fMt is not a rigid transform");
+  Impl &I = *m_impl;
+  I.removeTarget();
+  const double w = 0.5 * width, h = 0.5 * height;
+  btTransform pose = toBt(fMt);
+  if (I.params.targetShape == vpSimTargetShape::TriangleMesh) {
+    I.targetMesh = std::make_unique<btTriangleMesh>(true, false);
+    const btVector3 c0(-w, -h, 0), c1(w, -h, 0), c2(w, h, 0), c3(-w, h, 0);
+    I.targetMesh->addTriangle(c0, c1, c2);
+    I.targetMesh->addTriangle(c0, c2, c3);
+    I.targetShape = std::make_unique<btBvhTriangleMeshShape>(I.targetMesh.get(), true);
+  } else {
+    const double th = I.params.targetThickness;
+    I.targetShape = std::make_unique<btBoxShape>(btVector3(w, h, 0.5 * th));
+    pose = pose * btTransform(btMatrix3x3::getIdentity(), btVector3(0, 0, -0.5 * th));
+  }
+  I.targetObject = std::make_unique<btCollisionObject>();
+  I.targetObject->setCollisionShape(I.targetShape.get());
+  I.targetObject->setWorldTransform(pose);
+  I.world->addCollisionObject(I.targetObject.get(), vpSimCollision::kTarget,
+                              vpSimCollision::kRay | (I.params.robotTargetContact ? vpSimCollision::kRobot : 0));
+  I.world->updateSingleAabb(I.targetObject.get());
+  I.fMt = fMt;
+  I.targetW = width;
+  I.targetH = height;
+}
+
+bool vpRobotPandaSim::hasTarget() const { return static_cast<bool>(m_impl->targetObject); }
+
+vpHomogeneousMatrix vpRobotPandaSim::getTargetPose() const
+{
+  if (!hasTarget())
+    throw vpSimException(vpSimException::badState, "vpRobotPandaSim: no target set (call setTarget)");
+  return m_impl->fMt;
+}
+
+vpPlane vpRobotPandaSim::getTargetPlane() const
+{
+  const vpHomogeneousMatrix fMt = getTargetPose();
+  const double nx = fMt[0][2], ny = fMt[1][2], nz = fMt[2][2];
+  const double D = -(nx * fMt[0][3] + ny * fMt[1][3] + nz * fMt[2][3]);
+  return vpPlane(nx, ny, nz, D);
+}
+
+vpPlane vpRobotPandaSim::getTargetPlaneInE() const
+{
+  const vpHomogeneousMatrix eMt = get_fMe().inverse() * getTargetPose();
+  const double nx = eMt[0][2], ny = eMt[1][2], nz = eMt[2][2];
+  const double D = -(nx * eMt[0][3] + ny * eMt[1][3] + nz * eMt[2][3]);
+  return vpPlane(nx, ny, nz, D);
+}
+
+vpHomogeneousMatrix vpRobotPandaSim::tiltedTargetPose(const vpTranslationVector &center, double tilt)
+{
+  if (!std::isfinite(tilt))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::tiltedTargetPose tilt is not finite");
+  // Vertical board facing the robot: x_T = -y_0, y_T = z_0, z_T = -x_0; then turned about y_0.
+  vpRotationMatrix R0;
+  R0[0][0] = 0;  R0[0][1] = 0; R0[0][2] = -1;
+  R0[1][0] = -1; R0[1][1] = 0; R0[1][2] = 0;
+  R0[2][0] = 0;  R0[2][1] = 1; R0[2][2] = 0;
+  const vpRotationMatrix Ry(vpThetaUVector(0, tilt, 0));
+  return vpHomogeneousMatrix(center, Ry * R0);
+}
+
+std::optional<double> vpRobotPandaSim::castRay(const vpColVector &fOrigin, const vpColVector &fDir, double length,
+                                               bool seeRobot) const
+{
+  checkFinite(fOrigin, 3, "vpRobotPandaSim::castRay origin");
+  checkFinite(fDir, 3, "vpRobotPandaSim::castRay direction");
+  if (std::fabs(fDir.frobeniusNorm() - 1.0) > 1e-9)
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::castRay direction has norm " + num(fDir.frobeniusNorm()) + ", must be unit");
+  if (!(std::isfinite(length) && length > 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::castRay length = " + num(length) + " m, must be > 0");
+  return castRay(fOrigin.data, fDir.data, length, seeRobot);
+}
+
+std::optional<double> vpRobotPandaSim::castRay(const double *o, const double *u, double length, bool seeRobot) const
+{
+  const btVector3 from(o[0], o[1], o[2]);
+  const btVector3 to(o[0] + length * u[0], o[1] + length * u[1], o[2] + length * u[2]);
+  btCollisionWorld::ClosestRayResultCallback cb(from, to);
+  cb.m_collisionFilterGroup = vpSimCollision::kRay;
+  cb.m_collisionFilterMask = vpSimCollision::kTarget;
+  if (seeRobot) {
+    // validation only: a ray group that the arm accepts
+    cb.m_collisionFilterGroup = vpSimCollision::kRay | vpSimCollision::kTarget;
+    cb.m_collisionFilterMask = vpSimCollision::kTarget | vpSimCollision::kRobot;
+    m_impl->world->updateAabbs();
+  }
+  m_impl->world->rayTest(from, to, cb);
+  if (!cb.hasHit())
+    return std::nullopt;
+  return cb.m_closestHitFraction * length;
+}
+
+void vpRobotPandaSim::fillSnapshot(vpSceneSnapshot &snap) const
+{
+  const Impl &I = *m_impl;
+  double q[7];
+  I.readJoints(q, nullptr);
+  vpPandaPoses P;
+  I.model.computePoses(q, P);
+  snap.time = getTime();
+  snap.capsules.clear();
+  snap.rays.clear();
+  auto toArr = [](const Eigen::Vector3d &v) { return std::array<double, 3>{v(0), v(1), v(2)}; };
+  for (const vpPandaCapsule &c : I.model.data().capsules) {
+    const Eigen::Vector3d ctr(c.center[0], c.center[1], c.center[2]), a(c.axis[0], c.axis[1], c.axis[2]);
+    const std::size_t l = static_cast<std::size_t>(c.link);
+    vpSnapshotCapsule s;
+    s.p0 = toArr(P.t[l] + P.R[l] * (ctr - 0.5 * c.length * a));
+    s.p1 = toArr(P.t[l] + P.R[l] * (ctr + 0.5 * c.length * a));
+    s.radius = c.radius;
+    s.link = c.link;
+    snap.capsules.push_back(s);
+  }
+  // Array mount (drawing only, not a collider): flange -> F_E, and a body along z of F_E.
+  const Eigen::Vector3d fPe = P.t[8] + P.R[8] * I.flTe;
+  const Eigen::Matrix3d fRe = P.R[8] * I.flRe;
+  if ((fPe - P.t[8]).norm() > 1e-6)
+    snap.capsules.push_back({toArr(P.t[8]), toArr(fPe), 0.03, 8});
+  snap.capsules.push_back({toArr(fPe - 0.055 * fRe.col(2)), toArr(fPe + 0.055 * fRe.col(2)), 0.05, 8});
+  snap.fMe = toVp(fRe, fPe);
+  if (hasTarget()) {
+    const double w = 0.5 * I.targetW, h = 0.5 * I.targetH;
+    const double cx[4] = {-w, w, w, -w}, cy[4] = {-h, -h, h, h};
+    for (int k = 0; k < 4; ++k) {
+      const vpColVector c = I.fMt * vpColVector(std::vector<double>{cx[k], cy[k], 0.0, 1.0});
+      snap.targetCorners[static_cast<std::size_t>(k)] = {c[0], c[1], c[2]};
+    }
+  }
+}

@@ -1,0 +1,411 @@
+// Simulated Panda: Bullet vs model kinematics, velocity tracking vs solver iterations, joint and
+// torque limits, command frames and saturation, singularity handling, determinism.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <visp3/core/vpExponentialMap.h>
+
+#include <visp_proximity/sim/vpRobotPandaSim.h>
+#include <visp_proximity/sim/vpSimException.h>
+
+#include "vpSimTestUtil.h"
+
+namespace
+{
+const std::string kPandaFile = std::string(VPPROX_DATA_DIR) + "/panda.yaml";
+
+const vpPandaModel &panda()
+{
+  static const vpPandaModel m = vpPandaModel::load(kPandaFile);
+  return m;
+}
+
+// Random q inside the limits with a margin (rad) so that short motions stay inside.
+vpColVector randomQ(std::mt19937 &rng, double margin)
+{
+  vpColVector q(7);
+  for (unsigned i = 0; i < 7; ++i)
+    q[i] = std::uniform_real_distribution<double>(panda().data().qMin[i] + margin, panda().data().qMax[i] - margin)(rng);
+  return q;
+}
+
+vpColVector sixVec(double a, double b, double c, double d, double e, double f)
+{
+  return vpColVector(std::vector<double>{a, b, c, d, e, f});
+}
+
+// A sample flange -> F_E transform: the array 10 cm in front of the flange, turned.
+vpHomogeneousMatrix sampleFlMe() { return vpHomogeneousMatrix(0.01, -0.02, 0.10, 0.3, -0.2, 0.5); }
+
+// Max over steps and joints of |qdot_measured - qdot_command| for a smooth joint-space trajectory
+// under gravity, with the given solver iterations. Also returns the wall time per step.
+struct TrackingResult {
+  double maxError{0.0};
+  double rmsError{0.0};
+  double usPerStep{0.0};
+};
+
+TrackingResult trackingError(int iterations, double seconds)
+{
+  vpRobotPandaSimParams p;
+  p.solverIterations = iterations;
+  vpRobotPandaSim robot(panda(), p);
+  const vpColVector q0 = vpPandaModel::getQNeutral();
+  robot.setPosition(q0);
+  const double amp[7] = {0.4, 0.3, 0.4, 0.3, 0.6, 0.5, 0.8};  // rad/s, under qdot_max
+  const double freq[7] = {0.5, 0.7, 0.6, 0.4, 0.9, 0.8, 1.0};  // Hz
+  const unsigned n = static_cast<unsigned>(seconds / p.dt);
+  TrackingResult r;
+  double sum2 = 0.0;
+  vpColVector qd(7), qdm;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (unsigned k = 0; k < n; ++k) {
+    const double t = robot.getTime();
+    for (unsigned i = 0; i < 7; ++i)
+      qd[i] = amp[i] * std::sin(2 * M_PI * freq[i] * t) * ((i % 2) ? 1.0 : -1.0);
+    robot.setVelocity(vpRobot::JOINT_STATE, qd);
+    robot.step();
+    robot.getVelocity(vpRobot::JOINT_STATE, qdm);
+    for (unsigned i = 0; i < 7; ++i) {
+      const double e = std::fabs(qdm[i] - qd[i]);
+      r.maxError = std::max(r.maxError, e);
+      sum2 += e * e;
+    }
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  r.rmsError = std::sqrt(sum2 / (7.0 * n));
+  r.usPerStep = std::chrono::duration<double, std::micro>(t1 - t0).count() / n;
+  return r;
+}
+
+// Twist of F_E in F_E from two poses dt apart (exponential map).
+vpColVector measuredTwistE(const vpHomogeneousMatrix &M0, const vpHomogeneousMatrix &M1, double dt)
+{
+  return vpExponentialMap::inverse(M0.inverse() * M1) / dt;
+}
+}  // namespace
+
+TEST(RobotPandaSim, ModelKinematicsMatchBulletLinkPoses)
+{
+  vpRobotPandaSim robot(panda());
+  std::mt19937 rng(11);
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const vpColVector q = randomQ(rng, 0.0);
+    robot.setPosition(q);
+    const std::vector<vpHomogeneousMatrix> bt = robot.getBulletLinkPoses();
+    const std::vector<vpHomogeneousMatrix> fk = panda().getLinkPoses(q);
+    for (unsigned i = 0; i < 9; ++i) {
+      ASSERT_TRUE(vpsim_test::near(bt[i], fk[i], 1e-12)) << "q sample " << k << ", frame " << i;
+      for (unsigned r = 0; r < 3; ++r)
+        for (unsigned c = 0; c < 4; ++c)
+          worst = std::max(worst, std::fabs(bt[i][r][c] - fk[i][r][c]));
+    }
+  }
+  // also after the dynamics has moved the arm
+  robot.setPosition(vpPandaModel::getQNeutral());
+  robot.setVelocity(vpRobot::JOINT_STATE, vpColVector(std::vector<double>{0.3, -0.2, 0.4, 0.3, -0.5, 0.4, 0.6}));
+  robot.step(300);
+  vpColVector q;
+  robot.getPosition(vpRobot::JOINT_STATE, q);
+  const std::vector<vpHomogeneousMatrix> bt = robot.getBulletLinkPoses(), fk = panda().getLinkPoses(q);
+  for (unsigned i = 0; i < 9; ++i)
+    EXPECT_TRUE(vpsim_test::near(bt[i], fk[i], 1e-12)) << "frame " << i;
+  std::printf("max |Bullet - FK| over 200 poses x 9 frames: %.3g\n", worst);
+}
+
+// The test that chose vpRobotPandaSimParams::solverIterations (see README for the table).
+TEST(RobotPandaSim, VelocityTrackingErrorVsSolverIterations)
+{
+  const int its[] = {5, 10, 20, 50, 100};
+  double errDefault = 0.0, err5 = 0.0;
+  std::printf("iterations  max|qdot-qdot*| (rad/s)  rms (rad/s)  us/step\n");
+  for (int it : its) {
+    const TrackingResult r = trackingError(it, 3.0);
+    std::printf("%10d  %22.3g  %11.3g  %7.1f\n", it, r.maxError, r.rmsError, r.usPerStep);
+    if (it == vpRobotPandaSimParams().solverIterations)
+      errDefault = r.maxError;
+    if (it == 5)
+      err5 = r.maxError;
+  }
+  ASSERT_GT(errDefault, 0.0) << "the default iteration count is not in the table";
+  // Bound used by the case study: 1e-4 rad/s, i.e. < 1e-4 of the paper's joint speeds
+  // (~0.1-1 rad/s), negligible against the 5 mm sensor noise.
+  EXPECT_LT(errDefault, 1e-4);
+  EXPECT_GT(err5, errDefault);  // iterations matter: the test can tell the settings apart
+}
+
+TEST(RobotPandaSim, JointPositionLimitIsEnforced)
+{
+  vpRobotPandaSim robot(panda());
+  vpColVector q = vpPandaModel::getQNeutral();
+  q[3] = panda().data().qMax[3] - 0.05;  // joint 4 near its upper limit (-0.0698)
+  robot.setPosition(q);
+  vpColVector qd(7, 0.0);
+  qd[3] = 1.0;
+  qd[0] = 0.2;
+  robot.setVelocity(vpRobot::JOINT_STATE, qd);
+  double qmax4 = -10.0;
+  bool reached = false;
+  vpColVector qm;
+  for (int k = 0; k < 500; ++k) {
+    robot.step();
+    robot.getPosition(vpRobot::JOINT_STATE, qm);
+    qmax4 = std::max(qmax4, qm[3]);
+    if (robot.jointLimitReached()) {
+      EXPECT_EQ(*robot.jointLimitReached(), 3);
+      reached = true;
+    }
+  }
+  EXPECT_TRUE(reached);
+  EXPECT_LE(qmax4, panda().data().qMax[3] + 1e-6);
+  EXPECT_NEAR(qm[3], panda().data().qMax[3], 1e-4);  // it went all the way to the limit
+  EXPECT_NEAR(qm[0], q[0] + 0.2 * 0.5, 1e-3);         // joint 1 kept moving
+  // lower limit of joint 6 (-0.0175)
+  q = vpPandaModel::getQNeutral();
+  q[5] = panda().data().qMin[5] + 0.02;
+  robot.setPosition(q);
+  EXPECT_FALSE(robot.jointLimitReached());
+  qd = 0.0;
+  qd[5] = -2.0;
+  robot.setVelocity(vpRobot::JOINT_STATE, qd);
+  double qmin6 = 10.0;
+  for (int k = 0; k < 200; ++k) {
+    robot.step();
+    robot.getPosition(vpRobot::JOINT_STATE, qm);
+    qmin6 = std::min(qmin6, qm[5]);
+  }
+  EXPECT_GE(qmin6, panda().data().qMin[5] - 1e-6);
+  ASSERT_TRUE(robot.jointLimitReached());
+  EXPECT_EQ(*robot.jointLimitReached(), 5);
+  // teleporting outside the limits is refused
+  q[5] = panda().data().qMin[5] - 0.01;
+  EXPECT_THROW(robot.setPosition(q), vpSimException);
+}
+
+TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
+{
+  // Aggressive commands (steps to qdot_max) with the real limits: |tau| <= tau_max always.
+  {
+    vpRobotPandaSim robot(panda());
+    vpColVector qd(7);
+    double ratio = 0.0;
+    for (int k = 0; k < 600; ++k) {
+      if (k % 100 == 0)
+        for (unsigned i = 0; i < 7; ++i)
+          qd[i] = ((k / 100 + i) % 2 ? 1.0 : -1.0) * panda().data().qdotMax[i];
+      robot.setVelocity(vpRobot::JOINT_STATE, qd);
+      robot.step();
+      const vpColVector tau = robot.getMotorTorques();
+      for (unsigned i = 0; i < 7; ++i)
+        ratio = std::max(ratio, std::fabs(tau[i]) / panda().data().tauMax[i]);
+    }
+    EXPECT_LE(ratio, 1.0 + 1e-9);
+    EXPECT_GT(ratio, 0.5) << "the velocity steps should load the motors";  // the test exercises the limit
+    std::printf("max |tau_i| / tau_max_i under velocity steps: %.4f\n", ratio);
+  }
+  // A weak joint 2 (5 Nm instead of 87) cannot hold the arm against gravity: its torque
+  // saturates at exactly 5 Nm and the arm sags.
+  {
+    vpPandaModelData d = panda().data();
+    d.tauMax[1] = 5.0;
+    const vpPandaModel weak(d);
+    vpRobotPandaSim robot(weak);
+    // arm stretched forward: joint 2 carries the whole arm's weight (~40 Nm)
+    const vpColVector q0(std::vector<double>{0.0, 1.0, 0.0, -0.5, 0.0, 1.5, 0.0});
+    robot.setPosition(q0);
+    double maxTau = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      robot.step();
+      maxTau = std::max(maxTau, std::fabs(robot.getMotorTorques()[1]));
+    }
+    vpColVector q;
+    robot.getPosition(vpRobot::JOINT_STATE, q);
+    EXPECT_LE(maxTau, 5.0 * (1 + 1e-9));
+    EXPECT_NEAR(maxTau, 5.0, 1e-6);
+    EXPECT_GT(std::fabs(q[1] - q0[1]), 0.05) << "joint 2 should sag under gravity";
+  }
+}
+
+TEST(RobotPandaSim, CommandFramesAreConsistent)
+{
+  vpRobotPandaSim robot(panda());
+  robot.set_flMe(sampleFlMe());
+  const double dt = robot.getParams().dt;
+  const unsigned n = 20;
+  // END_EFFECTOR_FRAME: twist in F_E held constant in F_E -> fMe(t + T) = fMe(t) exp(v T).
+  {
+    const vpColVector v = sixVec(0.05, -0.03, 0.02, 0.1, 0.05, -0.15);
+    robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);
+    robot.step(50);  // settle
+    const vpHomogeneousMatrix M0 = robot.get_fMe();
+    robot.step(n);
+    const vpColVector meas = measuredTwistE(M0, robot.get_fMe(), n * dt);
+    for (unsigned i = 0; i < 6; ++i)
+      EXPECT_NEAR(meas[i], v[i], 1e-4) << "component " << i;
+    vpColVector vr;
+    robot.getVelocity(vpRobot::END_EFFECTOR_FRAME, vr);
+    for (unsigned i = 0; i < 6; ++i)
+      EXPECT_NEAR(vr[i], v[i], 1e-4) << "component " << i;
+    EXPECT_DOUBLE_EQ(robot.getCommandScale(), 1.0);
+    EXPECT_FALSE(robot.isNearSingularity());
+  }
+  // REFERENCE_FRAME: twist of F_E in F_0, constant in F_0.
+  {
+    const vpColVector v = sixVec(-0.04, 0.03, -0.05, -0.1, 0.08, 0.12);
+    robot.setVelocity(vpRobot::REFERENCE_FRAME, v);
+    robot.step(50);
+    const vpHomogeneousMatrix M0 = robot.get_fMe();
+    robot.step(n);
+    const vpHomogeneousMatrix M1 = robot.get_fMe();
+    vpHomogeneousMatrix dR;
+    dR.insert(M1.getRotationMatrix() * M0.getRotationMatrix().t());
+    const vpColVector w = vpExponentialMap::inverse(dR) / (n * dt);
+    for (unsigned i = 0; i < 3; ++i) {
+      EXPECT_NEAR((M1[i][3] - M0[i][3]) / (n * dt), v[i], 2e-4) << "v" << i;
+      EXPECT_NEAR(w[i + 3], v[i + 3], 1e-4) << "w" << i;
+    }
+    vpColVector vr;
+    robot.getVelocity(vpRobot::REFERENCE_FRAME, vr);
+    for (unsigned i = 0; i < 6; ++i)
+      EXPECT_NEAR(vr[i], v[i], 1e-4) << "component " << i;
+  }
+  // JOINT_STATE
+  {
+    const vpColVector qd(std::vector<double>{0.1, -0.2, 0.15, 0.1, -0.3, 0.2, 0.25});
+    robot.setVelocity(vpRobot::JOINT_STATE, qd);
+    robot.step(50);
+    vpColVector q0, q1;
+    robot.getPosition(vpRobot::JOINT_STATE, q0);
+    robot.step(n);
+    robot.getPosition(vpRobot::JOINT_STATE, q1);
+    for (unsigned i = 0; i < 7; ++i)
+      EXPECT_NEAR((q1[i] - q0[i]) / (n * dt), qd[i], 1e-4) << "joint " << i;
+  }
+  // getPosition(END_EFFECTOR_FRAME) is the pose vector of fMe
+  vpColVector p;
+  robot.getPosition(vpRobot::END_EFFECTOR_FRAME, p);
+  EXPECT_TRUE(vpsim_test::near(vpHomogeneousMatrix(vpPoseVector(p[0], p[1], p[2], p[3], p[4], p[5])), robot.get_fMe(), 1e-12));
+}
+
+TEST(RobotPandaSim, SaturationScalesTheWholeCommand)
+{
+  vpRobotPandaSim robot(panda());
+  robot.set_flMe(sampleFlMe());
+  // Cartesian: |v| = 3 m/s -> scaled by 1.7 / 3, direction kept (rotation scaled too).
+  const vpColVector v = sixVec(3.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+  robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);
+  EXPECT_NEAR(robot.getCommandScale(), 1.7 / 3.0, 1e-15);
+  const vpColVector w = sixVec(0.0, 0.0, 0.0, 4.0, 3.0, 0.0);  // |omega| = 5 rad/s -> 0.5
+  robot.setVelocity(vpRobot::REFERENCE_FRAME, w);
+  EXPECT_NEAR(robot.getCommandScale(), 0.5, 1e-15);
+  // Joint: joint 1 at 5 rad/s -> scale 2.175 / 5 applied to every joint.
+  vpColVector qd(7, 0.0);
+  qd[0] = 5.0;
+  qd[4] = 1.0;
+  robot.setVelocity(vpRobot::JOINT_STATE, qd);
+  robot.step(100);
+  const double s = 2.175 / 5.0;
+  EXPECT_NEAR(robot.getCommandScale(), s, 1e-12);
+  const vpColVector cmd = robot.getJointVelocityCommand();
+  EXPECT_NEAR(cmd[0], 5.0 * s, 1e-12);
+  EXPECT_NEAR(cmd[4], 1.0 * s, 1e-12);
+  vpColVector qm;
+  robot.getVelocity(vpRobot::JOINT_STATE, qm);
+  EXPECT_NEAR(qm[0], 5.0 * s, 1e-4);
+  EXPECT_NEAR(qm[4], 1.0 * s, 1e-4);
+  // A fast Cartesian command whose joint solution exceeds qdot_max is scaled in joint space
+  // too, keeping the twist's direction.
+  robot.setPosition(vpPandaModel::getQNeutral());
+  robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, sixVec(1.7, 0.0, 0.0, 0.0, 0.0, 0.0));
+  const vpMatrix eJe = robot.get_eJe();  // at the q the step uses
+  robot.step();
+  const vpColVector c2 = robot.getJointVelocityCommand();
+  double r = 0.0;
+  for (unsigned i = 0; i < 7; ++i)
+    r = std::max(r, std::fabs(c2[i]) / panda().data().qdotMax[i]);
+  EXPECT_NEAR(r, 1.0, 1e-12);
+  const vpColVector tw = eJe * c2;  // twist realised by the command
+  EXPECT_LT(robot.getCommandScale(), 1.0);
+  EXPECT_NEAR(tw[0], 1.7 * robot.getCommandScale(), 1e-12);
+  for (unsigned i = 1; i < 6; ++i)
+    EXPECT_NEAR(tw[i], 0.0, 1e-12) << i;
+}
+
+TEST(RobotPandaSim, SingularityUsesDampedLeastSquares)
+{
+  vpRobotPandaSim robot(panda());
+  // Regular configuration: the pseudo-inverse solves J qdot = v exactly.
+  robot.setVelocity(vpRobot::REFERENCE_FRAME, sixVec(0.05, 0.0, 0.0, 0.0, 0.0, 0.0));
+  robot.step();
+  ASSERT_TRUE(robot.getSmallestSingularValue());
+  EXPECT_GT(*robot.getSmallestSingularValue(), robot.getParams().singularValueThreshold);
+  EXPECT_FALSE(robot.isNearSingularity());
+  // Stretched arm (q2 = q4 ~ 0, q6 ~ 0): close to the boundary singularity.
+  vpColVector q(std::vector<double>{0.0, 0.0, 0.0, -0.0698, 0.0, 0.0, 0.0});
+  robot.setPosition(q);
+  robot.setVelocity(vpRobot::REFERENCE_FRAME, sixVec(0.0, 0.0, 0.1, 0.0, 0.0, 0.0));  // pull up, out of reach
+  robot.step();
+  ASSERT_TRUE(robot.getSmallestSingularValue());
+  std::printf("sigma_min at the stretched pose: %.4g\n", *robot.getSmallestSingularValue());
+  EXPECT_LT(*robot.getSmallestSingularValue(), robot.getParams().singularValueThreshold);
+  EXPECT_TRUE(robot.isNearSingularity());
+  const vpColVector c = robot.getJointVelocityCommand();
+  for (unsigned i = 0; i < 7; ++i) {
+    EXPECT_TRUE(std::isfinite(c[i]));
+    EXPECT_LE(std::fabs(c[i]), panda().data().qdotMax[i] + 1e-12);
+  }
+}
+
+TEST(RobotPandaSim, DeterministicAndBadInputRefused)
+{
+  auto run = [] {
+    vpRobotPandaSim robot(panda());
+    robot.set_flMe(sampleFlMe());
+    robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, sixVec(0.05, -0.03, 0.02, 0.1, 0.05, -0.15));
+    robot.step(500);
+    vpColVector q;
+    robot.getPosition(vpRobot::JOINT_STATE, q);
+    return q;
+  };
+  const vpColVector a = run(), b = run();
+  for (unsigned i = 0; i < 7; ++i)
+    EXPECT_EQ(a[i], b[i]);
+  vpRobotPandaSim robot(panda());
+  EXPECT_NEAR(robot.getTime(), 0.0, 0.0);
+  robot.step(7);
+  EXPECT_NEAR(robot.getTime(), 0.007, 1e-15);
+  EXPECT_THROW(robot.setVelocity(vpRobot::JOINT_STATE, vpColVector(6)), vpSimException);
+  EXPECT_THROW(robot.setVelocity(vpRobot::CAMERA_FRAME, vpColVector(6)), vpSimException);
+  vpColVector bad(6, 0.0);
+  bad[2] = std::nan("");
+  EXPECT_THROW(robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, bad), vpSimException);
+  vpRobotPandaSimParams p;
+  p.dt = 0.0;
+  EXPECT_THROW(vpRobotPandaSim(panda(), p), vpSimException);
+  EXPECT_THROW(robot.setTarget(vpHomogeneousMatrix(), -1.0, 1.0), vpSimException);
+  EXPECT_THROW(robot.getTargetPlane(), vpSimException);
+}
+
+TEST(RobotPandaSim, TargetPlaneFollowsThePose)
+{
+  vpRobotPandaSim robot(panda());
+  const vpHomogeneousMatrix fMt = vpRobotPandaSim::tiltedTargetPose(vpTranslationVector(0.8, 0.0, 0.4), vpMath::rad(30));
+  robot.setTarget(fMt, 1.0, 1.0);
+  const vpPlane P = robot.getTargetPlane();
+  EXPECT_NEAR(P.getA(), -std::cos(vpMath::rad(30)), 1e-15);
+  EXPECT_NEAR(P.getB(), 0.0, 1e-15);
+  EXPECT_NEAR(P.getC(), std::sin(vpMath::rad(30)), 1e-15);
+  EXPECT_NEAR(P.getA() * 0.8 + P.getC() * 0.4 + P.getD(), 0.0, 1e-15);  // the centre is on the plane
+  EXPECT_GT(P.getD(), 0.0);  // the base origin is on the side the normal points to
+  // plane in F_E: same plane, other frame
+  robot.set_flMe(sampleFlMe());
+  const vpPlane Pe = robot.getTargetPlaneInE();
+  const vpHomogeneousMatrix fMe = robot.get_fMe();
+  const vpColVector c = fMe.inverse() * vpColVector(std::vector<double>{0.8, 0.0, 0.4, 1.0});
+  EXPECT_NEAR(Pe.getA() * c[0] + Pe.getB() * c[1] + Pe.getC() * c[2] + Pe.getD(), 0.0, 1e-14);
+}
