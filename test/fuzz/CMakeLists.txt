@@ -1,0 +1,17 @@
+# libFuzzer target for the configuration loader (VPPROX_BUILD_FUZZ=ON, clang only; see
+# scripts/fuzz.sh). The loader's sources are compiled straight into the fuzz binary, with
+# yaml-cpp and Eigen only, so that the clang build stays small (no ViSP, no Bullet).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "VPPROX_BUILD_FUZZ needs clang++ (libFuzzer); configure with CXX=clang++")
+endif()
+add_executable(fuzz_config
+  fuzz_config.cpp
+  ${PROJECT_SOURCE_DIR}/src/casestudy/vpCaseConfig.cpp
+)
+target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/src/casestudy/include)
+target_link_libraries(fuzz_config PRIVATE yaml-cpp Eigen3::Eigen)
+target_compile_definitions(fuzz_config PRIVATE VPPROX_CONFIG_DIR="${VPPROX_CONFIG_DIR}")
+target_compile_options(fuzz_config PRIVATE -g -O1 -fno-omit-frame-pointer
+                       -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
+vpprox_set_warnings(fuzz_config)
