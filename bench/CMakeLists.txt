@@ -1,1 +1,25 @@
-# benchmarks (issue 7)
+# Benchmarks (issue 7): one Google Benchmark binary. Not a timed ctest; two checks so it can't rot:
+# bench_smoke (the fast benchmarks, a few ms each) and bench_check (the "both results equal"
+# precondition, also as the gtest test_bench_equal).
+find_package(benchmark REQUIRED)
+
+add_library(vpprox_bench_common STATIC vpBenchControl.cpp)
+target_link_libraries(vpprox_bench_common PUBLIC proximity)
+target_include_directories(vpprox_bench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+vpprox_set_warnings(vpprox_bench_common)
+
+add_executable(vpprox_bench vpprox_bench.cpp)
+target_link_libraries(vpprox_bench PRIVATE vpprox_bench_common proximity benchmark::benchmark)
+vpprox_set_warnings(vpprox_bench)
+
+if(VPPROX_BUILD_TESTS)
+  add_test(NAME bench_smoke COMMAND vpprox_bench --benchmark_min_time=0.01
+           "--benchmark_filter=BM_ControlStep|BM_Kernel|BM_Gershgorin|BM_Stability|BM_Svd")
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
+  add_test(NAME bench_check COMMAND vpprox_bench --check-only)
+  if(COMMAND vpprox_add_gtest)
+    find_package(GTest REQUIRED)  # imported targets are directory-scoped
+    include(GoogleTest)
+    vpprox_add_gtest(test_bench_equal SOURCES test_bench_equal.cpp LIBS vpprox_bench_common)
+  endif()
+endif()

@@ -1,0 +1,362 @@
+// vpprox_bench: where the time of a closed-loop run goes, against real baselines (issue 7).
+//
+//   part 1: one control step, ours (closed-form L^+ = P L^-, eq. (19)-(21)) vs ViSP's vpServo
+//           (SVD pseudo-inverse) on the same inputs, results checked equal before any timing;
+//           our new law (eq. (20)) and the stability analysis (eq. (14), (16)-(18)) alone.
+//
+// Ratios are computed from the measurements of this same run (CPU time per iteration, so a
+// shared machine's descheduling does not enter) and printed at the end.
+//
+// Own options (removed before Google Benchmark sees the command line):
+//   --check-only   run the equality checks and exit (0: equal, 1: mismatch)
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpMatrix.h>
+
+#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityArray.h>
+#include <visp_proximity/vpServoProximity.h>
+
+#include "vpBenchControl.h"
+
+namespace K = vpProximityKernel;
+using namespace vpprox_bench;
+
+namespace
+{
+constexpr int kInputs = 64;  // inputs cycled through (power of 2), so no timing is of one repeated input
+
+const vpProximityArray &arrayOf(bool redundant)
+{
+  static const vpProximityArray minimal = vpProximityArray::paperMinimal();
+  static const vpProximityArray red = vpProximityArray::paperRedundant();
+  return redundant ? red : minimal;
+}
+const std::vector<vpControlInput> &inputsOf(bool redundant)
+{
+  static const std::vector<vpControlInput> minimal = makeInputs(arrayOf(false), kInputs, 7);
+  static const std::vector<vpControlInput> red = makeInputs(arrayOf(true), kInputs, 7);
+  return redundant ? red : minimal;
+}
+
+// ---------------------------------------------------------------- part 1: control step
+void controlStepOurs(benchmark::State &state, bool redundant, vpServoProximity::vpControlLaw law)
+{
+  const std::vector<vpControlInput> &in = inputsOf(redundant);
+  vpServoProximity task = makeOurTask(arrayOf(redundant), law);
+  vpColVector v(6);
+  unsigned int i = 0;
+  for (auto _ : state) {
+    const vpControlInput &x = in[i++ & (kInputs - 1)];
+    task.computeControlLaw(x.delta, x.eN_T, v);
+    benchmark::DoNotOptimize(v.data);
+    benchmark::ClobberMemory();
+  }
+}
+void BM_ControlStep_Ours_Minimal(benchmark::State &s) { controlStepOurs(s, false, vpServoProximity::CLASSICAL_PSEUDO_INVERSE); }
+void BM_ControlStep_Ours_Redundant(benchmark::State &s) { controlStepOurs(s, true, vpServoProximity::CLASSICAL_PSEUDO_INVERSE); }
+void BM_ControlStep_OursNew_Minimal(benchmark::State &s) { controlStepOurs(s, false, vpServoProximity::NEW_GENERALIZED_INVERSE); }
+void BM_ControlStep_OursNew_Redundant(benchmark::State &s) { controlStepOurs(s, true, vpServoProximity::NEW_GENERALIZED_INVERSE); }
+
+template <typename Task> void controlStepVisp(benchmark::State &state, bool redundant)
+{
+  const std::vector<vpControlInput> &in = inputsOf(redundant);
+  Task task(arrayOf(redundant));
+  vpColVector v(6);
+  unsigned int i = 0;
+  for (auto _ : state) {
+    task.step(in[i++ & (kInputs - 1)], v);
+    benchmark::DoNotOptimize(v.data);
+    benchmark::ClobberMemory();
+  }
+}
+void BM_ControlStep_vpServo_Minimal(benchmark::State &s) { controlStepVisp<vpVispTaskWithFeature>(s, false); }
+void BM_ControlStep_vpServo_Redundant(benchmark::State &s) { controlStepVisp<vpVispTaskWithFeature>(s, true); }
+void BM_ControlStep_vpServoGeneric_Minimal(benchmark::State &s) { controlStepVisp<vpVispTaskGeneric>(s, false); }
+void BM_ControlStep_vpServoGeneric_Redundant(benchmark::State &s) { controlStepVisp<vpVispTaskGeneric>(s, true); }
+
+// Where vpServo's time goes: the SVD pseudo-inverse of a 3x6 vpMatrix alone.
+void BM_Svd_PseudoInverse_3x6(benchmark::State &state)
+{
+  const vpProximityArray &a = arrayOf(false);
+  const std::vector<vpControlInput> &in = inputsOf(false);
+  std::vector<vpMatrix> Ls;
+  for (const vpControlInput &x : in) Ls.push_back(a.interactionMatrix(x.delta, x.eN_T));
+  vpMatrix Lp;
+  unsigned int i = 0;
+  for (auto _ : state) {
+    Lp = Ls[i++ & (kInputs - 1)].pseudoInverse(1e-6);
+    benchmark::DoNotOptimize(Lp.data);
+    benchmark::ClobberMemory();
+  }
+}
+
+// Where our step's time goes: each kernel of computeControlLaw alone (minimal array).
+enum class KernelPart { Reduce, TaskError, Interaction, GeneralizedInverse, PseudoInverse, Law };
+void kernelPart(benchmark::State &state, KernelPart part)
+{
+  const std::vector<vpControlInput> &in = inputsOf(false);
+  const K::Geometry &g = arrayOf(false).geometry();
+  const vpColVector ds = arrayOf(false).desiredReadings(kDesiredDistance);
+  std::vector<K::Reduced> red(kInputs);
+  std::vector<K::Mat63> Lm(kInputs);
+  std::vector<K::Vec3> e(kInputs);
+  for (int k = 0; k < kInputs; ++k) {
+    const vpControlInput &x = in[static_cast<std::size_t>(k)];
+    K::reduce(g, x.delta.data, K::Vec3(x.eN_T[0], x.eN_T[1], x.eN_T[2]), red[static_cast<std::size_t>(k)]);
+    K::generalizedInverse(red[static_cast<std::size_t>(k)], Lm[static_cast<std::size_t>(k)]);
+    K::taskError(g, x.delta.data, ds.data, e[static_cast<std::size_t>(k)]);
+  }
+  K::Reduced r;
+  K::Mat36 L;
+  K::Mat63 out;
+  K::Vec3 ek;
+  K::Vec6 v;
+  unsigned int i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & (kInputs - 1);
+    switch (part) {
+    case KernelPart::Reduce:
+      K::reduce(g, in[k].delta.data, red[k].n_T, r);
+      benchmark::DoNotOptimize(r.beta.data());
+      break;
+    case KernelPart::TaskError:
+      K::taskError(g, in[k].delta.data, ds.data, ek);
+      benchmark::DoNotOptimize(ek.data());
+      break;
+    case KernelPart::Interaction:
+      K::interaction(red[k], L);
+      benchmark::DoNotOptimize(L.data());
+      break;
+    case KernelPart::GeneralizedInverse:
+      K::generalizedInverse(red[k], out);
+      benchmark::DoNotOptimize(out.data());
+      break;
+    case KernelPart::PseudoInverse:
+      K::pseudoInverseFromGeneralized(red[k].n_T, Lm[k], out);
+      benchmark::DoNotOptimize(out.data());
+      break;
+    case KernelPart::Law:
+      v = -kLambda * (Lm[k] * e[k]);
+      benchmark::DoNotOptimize(v.data());
+      break;
+    }
+    benchmark::ClobberMemory();
+  }
+}
+void BM_Kernel_Reduce(benchmark::State &s) { kernelPart(s, KernelPart::Reduce); }
+void BM_Kernel_TaskError(benchmark::State &s) { kernelPart(s, KernelPart::TaskError); }
+void BM_Kernel_Interaction(benchmark::State &s) { kernelPart(s, KernelPart::Interaction); }
+void BM_Kernel_GeneralizedInverse(benchmark::State &s) { kernelPart(s, KernelPart::GeneralizedInverse); }
+void BM_Kernel_PseudoInverseFromGeneralized(benchmark::State &s) { kernelPart(s, KernelPart::PseudoInverse); }
+void BM_Kernel_LawProduct(benchmark::State &s) { kernelPart(s, KernelPart::Law); }
+
+// ---------------------------------------------------------------- part 1: stability analysis
+// The runner's criterion at each control step: true reduced model (true extrinsics, noise-free
+// readings, true n_T), true L_e (eq. (7)/(10)), M = L_e x the inverse used (eq. (14), (28)-(29)),
+// Gershgorin analysis of its symmetric part (eq. (16)-(18)) and the true task error.
+struct StabilityInputs {
+  std::vector<K::VecN> deltaTrue;
+  std::vector<K::Vec3> nTrue;
+  std::vector<K::Mat63> inverse;  // the inverse used by a task on a perturbed (estimated) array
+  K::VecN deltaStar;
+};
+const StabilityInputs &stabilityInputsOf(bool redundant)
+{
+  static StabilityInputs cache[2];
+  static bool made[2] = {false, false};
+  StabilityInputs &s = cache[redundant ? 1 : 0];
+  if (!made[redundant ? 1 : 0]) {
+    const vpProximityArray &a = arrayOf(redundant);
+    std::vector<vpRingExtrinsics> est = a.getExtrinsics();
+    for (std::size_t k = 0; k < est.size(); ++k) {  // a fixed 5 deg / 10 % calibration error
+      est[k].alpha += vpMath::rad(5.0) * ((k % 2) ? 1.0 : -1.0);
+      est[k].r *= 1.1;
+    }
+    vpServoProximity task = makeOurTask(a.withExtrinsics(est));
+    vpColVector v(6);
+    for (const vpControlInput &x : inputsOf(redundant)) {
+      task.computeControlLaw(x.delta, x.eN_T, v);
+      K::VecN d(static_cast<Eigen::Index>(x.delta.size()));
+      for (unsigned int j = 0; j < x.delta.size(); ++j) d[j] = x.delta[j];
+      s.deltaTrue.push_back(d);
+      s.nTrue.emplace_back(x.eN_T[0], x.eN_T[1], x.eN_T[2]);
+      s.inverse.push_back(task.inverse());
+    }
+    const vpColVector ds = a.desiredReadings(kDesiredDistance);
+    s.deltaStar.resize(static_cast<Eigen::Index>(ds.size()));
+    for (unsigned int j = 0; j < ds.size(); ++j) s.deltaStar[j] = ds[j];
+    made[redundant ? 1 : 0] = true;
+  }
+  return s;
+}
+
+void stability(benchmark::State &state, bool redundant)
+{
+  const StabilityInputs &in = stabilityInputsOf(redundant);
+  const K::Geometry &g = arrayOf(redundant).geometry();
+  K::Reduced r;
+  K::Mat36 L;
+  K::Gershgorin gersh;
+  K::Vec3 eTrue;
+  unsigned int i = 0;
+  for (auto _ : state) {
+    const unsigned int k = i++ & (kInputs - 1);
+    if (K::reduce(g, in.deltaTrue[k], in.nTrue[k], r) != K::Status::Ok) {
+      state.SkipWithError("degenerate input");
+      break;
+    }
+    K::interaction(r, L);
+    const K::Mat3 M = L * in.inverse[k];
+    K::gershgorin(M, gersh);
+    K::taskError(g, in.deltaTrue[k], in.deltaStar, eTrue);
+    benchmark::DoNotOptimize(gersh.criterion);
+    benchmark::DoNotOptimize(eTrue.data());
+    benchmark::ClobberMemory();
+  }
+}
+void BM_Stability_Minimal(benchmark::State &s) { stability(s, false); }
+void BM_Stability_Redundant(benchmark::State &s) { stability(s, true); }
+
+void BM_Gershgorin3x3(benchmark::State &state)
+{
+  const StabilityInputs &in = stabilityInputsOf(false);
+  const K::Geometry &g = arrayOf(false).geometry();
+  std::vector<K::Mat3> Ms;
+  for (int k = 0; k < kInputs; ++k) {
+    K::Reduced r;
+    K::Mat36 L;
+    K::reduce(g, in.deltaTrue[static_cast<std::size_t>(k)], in.nTrue[static_cast<std::size_t>(k)], r);
+    K::interaction(r, L);
+    Ms.push_back(L * in.inverse[static_cast<std::size_t>(k)]);
+  }
+  K::Gershgorin gersh;
+  unsigned int i = 0;
+  for (auto _ : state) {
+    K::gershgorin(Ms[i++ & (kInputs - 1)], gersh);
+    benchmark::DoNotOptimize(gersh.criterion);
+    benchmark::ClobberMemory();
+  }
+}
+}  // namespace
+
+BENCHMARK(BM_ControlStep_Ours_Minimal);
+BENCHMARK(BM_ControlStep_Ours_Redundant);
+BENCHMARK(BM_ControlStep_OursNew_Minimal);
+BENCHMARK(BM_ControlStep_OursNew_Redundant);
+BENCHMARK(BM_ControlStep_vpServo_Minimal);
+BENCHMARK(BM_ControlStep_vpServo_Redundant);
+BENCHMARK(BM_ControlStep_vpServoGeneric_Minimal);
+BENCHMARK(BM_ControlStep_vpServoGeneric_Redundant);
+BENCHMARK(BM_Svd_PseudoInverse_3x6);
+BENCHMARK(BM_Kernel_Reduce);
+BENCHMARK(BM_Kernel_TaskError);
+BENCHMARK(BM_Kernel_Interaction);
+BENCHMARK(BM_Kernel_GeneralizedInverse);
+BENCHMARK(BM_Kernel_PseudoInverseFromGeneralized);
+BENCHMARK(BM_Kernel_LawProduct);
+BENCHMARK(BM_Gershgorin3x3);
+BENCHMARK(BM_Stability_Minimal);
+BENCHMARK(BM_Stability_Redundant);
+
+// ---------------------------------------------------------------- reporting of the ratios
+namespace
+{
+// Console output as usual, plus the CPU time per iteration (s) of every run, for the ratios.
+class RatioReporter : public benchmark::ConsoleReporter
+{
+public:
+  void ReportRuns(const std::vector<Run> &runs) override
+  {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run &r : runs) {
+      if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
+      const double sec = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
+      Acc &a = m_acc[r.benchmark_name()];
+      a.sum += sec;
+      ++a.n;
+    }
+  }
+  bool has(const std::string &name) const { return m_acc.count(name) > 0; }
+  double seconds(const std::string &name) const
+  {
+    const Acc &a = m_acc.at(name);
+    return a.sum / a.n;
+  }
+
+private:
+  struct Acc {
+    double sum{0.0};
+    int n{0};
+  };
+  std::map<std::string, Acc> m_acc;
+};
+
+void printRatio(const RatioReporter &rep, const char *label, const std::string &num, const std::string &den,
+                double target = 0.0)
+{
+  if (!rep.has(num) || !rep.has(den)) return;
+  const double ratio = rep.seconds(num) / rep.seconds(den);
+  std::printf("ratio %-44s = %8.2f   (%s %.4g us / %s %.4g us)", label, ratio, num.c_str(), rep.seconds(num) * 1e6,
+              den.c_str(), rep.seconds(den) * 1e6);
+  if (target > 0.0) std::printf("  target >= %g: %s", target, ratio >= target ? "met" : "MISSED");
+  std::printf("\n");
+}
+
+bool runChecks()
+{
+  bool ok = true;
+  for (bool redundant : {false, true}) {
+    const vpCheckResult r = checkControlStep(arrayOf(redundant), inputsOf(redundant));
+    std::printf("check %s\n", r.describe(redundant ? "redundant" : "minimal").c_str());
+    ok = ok && r.ok() && r.count == kInputs;
+  }
+  return ok;
+}
+}  // namespace
+
+int main(int argc, char **argv)
+{
+  bool checkOnly = false;
+  std::vector<char *> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--check-only") == 0)
+      checkOnly = true;
+    else
+      args.push_back(argv[i]);
+  }
+  // Equality first: nothing is timed when the two sides do not compute the same velocity.
+  if (!runChecks()) {
+    std::fprintf(stderr, "vpprox_bench: our control step and vpServo's differ; refusing to time them\n");
+    return 1;
+  }
+  if (checkOnly) return 0;
+
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  RatioReporter rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  benchmark::Shutdown();
+
+  std::printf("\n---- ratios (CPU time per iteration, same run) ----\n");
+  printRatio(rep, "vpServo/ours, minimal (vpFeatureProximityArray)", "BM_ControlStep_vpServo_Minimal",
+             "BM_ControlStep_Ours_Minimal", 50.0);
+  printRatio(rep, "vpServo/ours, redundant (vpFeatureProximityArray)", "BM_ControlStep_vpServo_Redundant",
+             "BM_ControlStep_Ours_Redundant", 50.0);
+  printRatio(rep, "vpServo/ours, minimal (vpGenericFeature)", "BM_ControlStep_vpServoGeneric_Minimal",
+             "BM_ControlStep_Ours_Minimal", 50.0);
+  printRatio(rep, "vpServo/ours, redundant (vpGenericFeature)", "BM_ControlStep_vpServoGeneric_Redundant",
+             "BM_ControlStep_Ours_Redundant", 50.0);
+  printRatio(rep, "SVD pinv 3x6 alone / our whole step, minimal", "BM_Svd_PseudoInverse_3x6",
+             "BM_ControlStep_Ours_Minimal");
+  return 0;
+}
