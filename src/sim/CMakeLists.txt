@@ -3,6 +3,7 @@
 add_library(sim
   vpPandaModel.cpp
   vpRobotPandaSim.cpp
+  vpSimProximitySensors.cpp
   vpSceneRenderer.cpp
 )
 add_library(visp_proximity::sim ALIAS sim)

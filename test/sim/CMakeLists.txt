@@ -2,3 +2,4 @@
 vpprox_add_gtest(test_sim_panda_model SOURCES test_panda_model.cpp LIBS sim)
 vpprox_add_gtest(test_renderer SOURCES test_renderer.cpp LIBS sim)
 vpprox_add_gtest(test_sim_robot SOURCES test_robot.cpp LIBS sim)
+vpprox_add_gtest(test_sim_sensors SOURCES test_sensors.cpp LIBS sim)
