@@ -199,6 +199,7 @@ void vpRobotPandaSim::Impl::build()
   world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get());
   world->setGravity(btVector3(0, 0, -params.gravity));
   world->getSolverInfo().m_numIterations = params.solverIterations;
+  world->getSolverInfo().m_leastSquaresResidualThreshold = params.solverResidualThreshold;
 
   mb = std::make_unique<btMultiBody>(7, 0.0, btVector3(0, 0, 0), true, false);
   mb->setBaseWorldTransform(btTransform::getIdentity());
@@ -280,8 +281,10 @@ void vpRobotPandaSim::Impl::build()
   for (int i = 0; i < 7; ++i) {
     motors[i] = std::make_unique<btMultiBodyJointMotor>(mb.get(), i, 0.0, d.tauMax[i] * params.dt);
     world->addMultiBodyConstraint(motors[i].get());
-    limits[i] = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), i, d.qMin[i], d.qMax[i]);
-    world->addMultiBodyConstraint(limits[i].get());
+    if (params.jointLimitConstraints) {
+      limits[i] = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), i, d.qMin[i], d.qMax[i]);
+      world->addMultiBodyConstraint(limits[i].get());
+    }
   }
 }
 
@@ -351,6 +354,9 @@ vpRobotPandaSim::vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSi
   if (params.solverIterations < 1 || params.solverIterations > 10000)
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::solverIterations = " +
                                                            std::to_string(params.solverIterations) + ", allowed [1, 10000]");
+  if (!(std::isfinite(params.solverResidualThreshold) && params.solverResidualThreshold >= 0.0))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::solverResidualThreshold = " +
+                                                           num(params.solverResidualThreshold) + ", must be finite and >= 0");
   if (!(std::isfinite(params.gravity) && params.gravity >= 0.0))
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::gravity = " + num(params.gravity) + ", must be finite and >= 0");
   if (!(std::isfinite(params.singularValueThreshold) && params.singularValueThreshold > 0.0))

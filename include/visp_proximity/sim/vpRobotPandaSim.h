@@ -29,7 +29,13 @@ struct vpRobotPandaSimParams {
   /*! Iterations of Bullet's multibody constraint solver (>= 1). 50 was chosen from
       test_sim_robot's VelocityTrackingErrorVsSolverIterations (see README). */
   int solverIterations{50};
+  /*! Bullet's m_leastSquaresResidualThreshold: the solver stops before solverIterations once the
+      squared residual is below it (0 = always run every iteration). >= 0. */
+  double solverResidualThreshold{0.0};
   double gravity{9.81};  //!< m/s^2 along -z of F_0, >= 0
+  /*! Add a btMultiBodyJointLimitConstraint per joint as a backstop to the braking of the command
+      (class description, step 3). Each adds two solver rows per joint at every step. */
+  bool jointLimitConstraints{true};
   /*! Singularity handling of Cartesian commands: when the smallest singular value sigma_min of
       fJe (6x7, mixed units m and rad) is below this threshold, the pseudo-inverse is replaced by
       damped least squares with lambda^2 = (1 - (sigma_min / threshold)^2) maxDamping^2. > 0. */
