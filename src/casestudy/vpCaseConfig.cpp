@@ -177,9 +177,11 @@ public:
       if (!k.IsScalar())
         m_R.fail(k, m_path.empty() ? std::string("(document)") : m_path, "a key must be a plain name, got " + describe(k));
       const std::string name = k.Scalar();
-      for (const auto &e : m_entries)
-        if (e.name == name)
-          m_R.fail(k, joinPath(m_path, name), "duplicate key (also on line " + std::to_string(e.key.Mark().line + 1) + ")");
+      const auto seen = m_index.find(name);
+      if (seen != m_index.end())
+        m_R.fail(k, joinPath(m_path, name),
+                 "duplicate key (also on line " + std::to_string(m_entries[seen->second].key.Mark().line + 1) + ")");
+      m_index.emplace(name, m_entries.size());
       m_entries.push_back({name, k, it->second});
     }
     if (!m_allowed.empty())
@@ -193,10 +195,8 @@ public:
   /*! The value of \p key, or an undefined node if absent. */
   YAML::Node get(const std::string &key) const
   {
-    for (const auto &e : m_entries)
-      if (e.name == key)
-        return e.value;
-    return YAML::Node(YAML::NodeType::Undefined);
+    const auto it = m_index.find(key);
+    return it != m_index.end() ? m_entries[it->second].value : YAML::Node(YAML::NodeType::Undefined);
   }
   YAML::Node req(const std::string &key, const std::string &allowed) const
   {
@@ -253,6 +253,7 @@ private:
   std::string m_path;
   std::vector<std::string> m_allowed;
   std::vector<Entry> m_entries;
+  std::map<std::string, std::size_t> m_index;
 };
 
 // A numeric range with its description for messages.
@@ -451,9 +452,12 @@ void readVector(const Reader &R, const YAML::Node &n, const std::string &path, d
 }
 
 // Rejects inputs nested deeper than kMaxNesting before yaml-cpp parses them (its parser recurses
-// per level, so a deeply nested input would overflow the stack). Flow nesting counts brackets
-// outside quotes and comments; block nesting is bounded through the indentation and the
-// sequence/mapping indicators that open a line.
+// per level, so a deeply nested input would overflow the stack). The estimate only errs upward:
+// - flow nesting: every '[' or '{' counts, even inside quotes; a ']' or '}' uncounts only outside
+//   what may be a quoted scalar. A quote opens one unless it follows a letter, digit, '_' or '.'
+//   (where YAML cannot start a quoted scalar), and it stays open across lines until its closing
+//   quote, so any closer that yaml-cpp sees as text is also text here;
+// - block nesting: the indentation and the '-', '?', ':' indicators that open a line.
 void checkNesting(const std::string &text, const std::string &name)
 {
   if (text.size() > kMaxTextBytes)
@@ -464,25 +468,21 @@ void checkNesting(const std::string &text, const std::string &name)
   bool lineStart = true;
   int lead = 0;  // indentation + indicators at the start of the current line
   char quote = 0;
+  auto tooDeep = [&]() {
+    throw vpConfigError(name + ":" + std::to_string(line) + ": YAML nesting too deep (more than " +
+                        std::to_string(kMaxNesting) + " levels of [ or {); allowed: at most " +
+                        std::to_string(kMaxNesting));
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    if (c == '\n') {
-      ++line;
+    if (c == '\n' || c == '\r') {
+      if (c == '\n')
+        ++line;
       lineStart = true;
       lead = 0;
-      if (quote == '\'' || quote == '"') {
-        // multi-line quoted scalars continue
-      }
       continue;
     }
-    if (quote) {
-      if (c == '\\' && quote == '"' && i + 1 < text.size())
-        ++i;
-      else if (c == quote)
-        quote = 0;
-      lineStart = false;
-      continue;
-    }
+    // counted inside quotes too (an error upward only)
     if (lineStart) {
       if (c == ' ' || c == '\t' || c == '-' || c == '?' || c == ':') {
         if (++lead > 2 * kMaxNesting)
@@ -493,20 +493,34 @@ void checkNesting(const std::string &text, const std::string &name)
       }
       lineStart = false;
     }
-    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
-      while (i + 1 < text.size() && text[i + 1] != '\n')
+    if (quote) {
+      if (c == '[' || c == '{') {
+        if (++flow > kMaxNesting)
+          tooDeep();
+      } else if (c == '\\' && quote == '"' && i + 1 < text.size() && text[i + 1] != '\n' &&
+                 text[i + 1] != '\r' && text[i + 1] != '[' && text[i + 1] != '{') {
+        ++i;
+      } else if (c == quote) {
+        quote = 0;
+      }
+      continue;
+    }
+    const char prev = i > 0 ? text[i - 1] : '\n';
+    if (c == '#' && (prev == ' ' || prev == '\t' || prev == '\n' || prev == '\r')) {
+      while (i + 1 < text.size() && text[i + 1] != '\n' && text[i + 1] != '\r')
         ++i;
       continue;
     }
     if (c == '"' || c == '\'') {
-      quote = c;
+      const bool plainChar = (prev >= 'a' && prev <= 'z') || (prev >= 'A' && prev <= 'Z') ||
+                             (prev >= '0' && prev <= '9') || prev == '_' || prev == '.';
+      if (!plainChar)
+        quote = c;
       continue;
     }
     if (c == '[' || c == '{') {
       if (++flow > kMaxNesting)
-        throw vpConfigError(name + ":" + std::to_string(line) + ": YAML nesting too deep (more than " +
-                            std::to_string(kMaxNesting) + " levels of [ or {); allowed: at most " +
-                            std::to_string(kMaxNesting));
+        tooDeep();
     } else if ((c == ']' || c == '}') && flow > 0) {
       --flow;
     }
