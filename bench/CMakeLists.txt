@@ -12,6 +12,24 @@ add_executable(vpprox_bench vpprox_bench.cpp)
 target_link_libraries(vpprox_bench PRIVATE vpprox_bench_common proximity benchmark::benchmark)
 vpprox_set_warnings(vpprox_bench)
 
+# Part 2 (simulated Panda) needs the ray-cast sensors in the sim library.
+get_target_property(_vpprox_sim_sources sim SOURCES)
+if("vpSimProximitySensors.cpp" IN_LIST _vpprox_sim_sources)
+  target_sources(vpprox_bench PRIVATE vpprox_bench_sim.cpp vpBenchBareBullet.cpp)
+  target_link_libraries(vpprox_bench PRIVATE sim PkgConfig::BULLET)
+  target_include_directories(vpprox_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/casestudy/include)
+  target_compile_definitions(vpprox_bench PRIVATE VPPROX_DATA_DIR="${VPPROX_DATA_DIR}" VPPROX_BENCH_SIM=1)
+  # vpCsvLog (the runner's CSV writer): from the casestudy library when it has it.
+  get_target_property(_vpprox_cs_sources casestudy SOURCES)
+  if("vpCsvLog.cpp" IN_LIST _vpprox_cs_sources)
+    target_link_libraries(vpprox_bench PRIVATE casestudy)
+  else()
+    target_sources(vpprox_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/casestudy/vpCsvLog.cpp)
+  endif()
+else()
+  message(STATUS "vpprox_bench: sim has no vpSimProximitySensors yet, part 2 (closed loop) not built")
+endif()
+
 if(VPPROX_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND vpprox_bench --benchmark_min_time=0.01
            "--benchmark_filter=BM_ControlStep|BM_Kernel|BM_Gershgorin|BM_Stability|BM_Svd")

@@ -11,6 +11,7 @@
 //   --check-only   run the equality checks and exit (0: equal, 1: mismatch)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -270,7 +271,9 @@ BENCHMARK(BM_Stability_Redundant);
 // ---------------------------------------------------------------- reporting of the ratios
 namespace
 {
-// Console output as usual, plus the CPU time per iteration (s) of every run, for the ratios.
+// Console output as usual, plus the CPU and real time per iteration (s) of every run, for the
+// ratios. With --benchmark_repetitions the median of the repetitions is used (robust to the
+// bursts of load of a shared machine, better still with --benchmark_enable_random_interleaving).
 class RatioReporter : public benchmark::ConsoleReporter
 {
 public:
@@ -279,24 +282,26 @@ public:
     ConsoleReporter::ReportRuns(runs);
     for (const Run &r : runs) {
       if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
-      const double sec = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
+      const double mult = benchmark::GetTimeUnitMultiplier(r.time_unit);
       Acc &a = m_acc[r.benchmark_name()];
-      a.sum += sec;
-      ++a.n;
+      a.cpu.push_back(r.GetAdjustedCPUTime() / mult);
+      a.real.push_back(r.GetAdjustedRealTime() / mult);
     }
   }
   bool has(const std::string &name) const { return m_acc.count(name) > 0; }
-  double seconds(const std::string &name) const
-  {
-    const Acc &a = m_acc.at(name);
-    return a.sum / a.n;
-  }
+  double seconds(const std::string &name) const { return median(m_acc.at(name).cpu); }
+  double realSeconds(const std::string &name) const { return median(m_acc.at(name).real); }
 
 private:
   struct Acc {
-    double sum{0.0};
-    int n{0};
+    std::vector<double> cpu, real;
   };
+  static double median(std::vector<double> x)
+  {
+    std::sort(x.begin(), x.end());
+    const std::size_t n = x.size();
+    return (n % 2) ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+  }
   std::map<std::string, Acc> m_acc;
 };
 
@@ -311,9 +316,72 @@ void printRatio(const RatioReporter &rep, const char *label, const std::string &
   std::printf("\n");
 }
 
+#ifdef VPPROX_BENCH_SIM
+}  // namespace
+bool vpproxBenchSimCheck();  // vpprox_bench_sim.cpp
+namespace
+{
+#endif
+#ifdef VPPROX_BENCH_SIM
+// Part 2 summary: per physics step (1 kHz), 100 Hz pieces amortised over 10 physics steps.
+void printSimSummary(const RatioReporter &rep)
+{
+  const std::string bare = "BM_BareBulletStep/50", joint = "BM_SimStep_JointCommand/50",
+                    cart = "BM_SimStep_CartesianCommand/50", loop = "BM_ClosedLoopStep/redundant:0/contact:1",
+                    loopNoContact = "BM_ClosedLoopStep/redundant:0/contact:0";
+  const char *pieces[][2] = {{"BM_SimSensorsSampleNow/redundant:0", "ray casts (sampleNow, 3 rays)"},
+                             {"BM_SimSensorsRead/redundant:0", "sensors.read (rays + noise + queue)"},
+                             {"BM_SimTargetNormal", "n_T from getTargetPlaneInE"},
+                             {"BM_SimControlAndStability/redundant:0", "control law + stability criterion"},
+                             {"BM_SimLogRow", "CSV row (assembly + %.17g + fflush)"}};
+  if (!rep.has(bare)) return;
+  const double b = rep.seconds(bare);
+  std::printf("\n---- closed loop, per 1 kHz physics step (CPU time; default settings: 50 solver iterations) ----\n");
+  std::printf("%-48s %9.2f us  (100 %%)\n", "bare Bullet step (same arm, motors, limits)", b * 1e6);
+  auto line = [&](const char *what, double sec) {
+    std::printf("%-48s %9.2f us  (%6.1f %% of the bare step)\n", what, sec * 1e6, 100.0 * sec / b);
+  };
+  if (rep.has(joint)) line("robot.step() - bare step (joint command)", rep.seconds(joint) - b);
+  if (rep.has(joint) && rep.has(cart)) line("Cartesian-to-joint conversion", rep.seconds(cart) - rep.seconds(joint));
+  for (const auto &p : pieces)
+    if (rep.has(p[0])) {
+      const std::string label = std::string(p[1]) + " / 10";
+      line(label.c_str(), rep.seconds(p[0]) / 10.0);
+    }
+  if (rep.has(loop)) {
+    const double w = rep.seconds(loop) / 10.0;
+    std::printf("%-48s %9.2f us\n", "whole closed-loop step (measured)", w * 1e6);
+    std::printf("ratio whole step / bare Bullet step               = %8.2f   overhead %.0f %% (target <= 15 %%: %s)\n",
+                w / b, 100.0 * (w - b) / b, (w - b) / b <= 0.15 ? "met" : "MISSED");
+  }
+  if (rep.has(loopNoContact)) {
+    const double w = rep.seconds(loopNoContact) / 10.0;
+    std::printf("ratio whole step (arm-board contact off) / bare    = %8.2f   overhead %.0f %%\n", w / b,
+                100.0 * (w - b) / b);
+    if (rep.has(loop)) line("arm-board contact (loop with - without)", rep.seconds(loop) / 10.0 - w);
+  }
+  for (int red = 0; red < 2; ++red) {
+    const std::string name = std::string("BM_ClosedLoop10s/redundant:") + (red ? "1" : "0") + "/iterations:3";
+    if (!rep.has(name)) continue;
+    std::printf("real-time factor, 10 s closed loop, %s array: %.1f (wall clock), %.1f (CPU)  target >= 50: %s\n",
+                red ? "redundant" : "minimal", 10.0 / rep.realSeconds(name), 10.0 / rep.seconds(name),
+                10.0 / rep.realSeconds(name) >= 50.0 ? "met" : "MISSED");
+  }
+  for (int it : {10, 30, 50}) {
+    const std::string a = "BM_BareBulletStep/" + std::to_string(it), n = "BM_BareBulletStep_NoLimitConstraints/" + std::to_string(it);
+    if (rep.has(a) && rep.has(n))
+      std::printf("bare step, %2d iterations: %.2f us with limit constraints, %.2f us without\n", it,
+                  rep.seconds(a) * 1e6, rep.seconds(n) * 1e6);
+  }
+}
+#endif
+
 bool runChecks()
 {
   bool ok = true;
+#ifdef VPPROX_BENCH_SIM
+  ok = vpproxBenchSimCheck();
+#endif
   for (bool redundant : {false, true}) {
     const vpCheckResult r = checkControlStep(arrayOf(redundant), inputsOf(redundant));
     std::printf("check %s\n", r.describe(redundant ? "redundant" : "minimal").c_str());
@@ -358,5 +426,8 @@ int main(int argc, char **argv)
              "BM_ControlStep_Ours_Redundant", 50.0);
   printRatio(rep, "SVD pinv 3x6 alone / our whole step, minimal", "BM_Svd_PseudoInverse_3x6",
              "BM_ControlStep_Ours_Minimal");
+#ifdef VPPROX_BENCH_SIM
+  printSimSummary(rep);
+#endif
   return 0;
 }

@@ -1,0 +1,399 @@
+// vpprox_bench, part 2: one 1 kHz step of the closed loop on the simulated Panda, broken down,
+// against a bare Bullet step of the same arm (vpBenchBareBullet); a 10 s closed-loop run for
+// the real-time factor. The closed loop mirrors src/casestudy/vpCaseRunner.cpp: at 100 Hz
+// (every 10th physics step) read the sensors, get n_T, run the control law, the stability
+// criterion (true L_e x the inverse used, Gershgorin) and log one CSV row; step the physics at 1 kHz.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpRxyzVector.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/core/vpTranslationVector.h>
+
+#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityArray.h>
+#include <visp_proximity/vpServoProximity.h>
+#include <visp_proximity/sim/vpPandaModel.h>
+#include <visp_proximity/sim/vpRobotPandaSim.h>
+#include <visp_proximity/sim/vpSimProximitySensors.h>
+
+#include <casestudy/vpCsvLog.h>
+
+#include "vpBenchBareBullet.h"
+#include "vpBenchControl.h"
+
+namespace K = vpProximityKernel;
+
+namespace
+{
+constexpr int kPhysicsPerControl = 10;  // 1 kHz physics, 100 Hz control (config/paper.yaml)
+constexpr int kFlipEvery = 400;         // steps between reversals of the test motions (stays in the workspace)
+
+const vpPandaModel &model()
+{
+  static const vpPandaModel m = vpPandaModel::load(std::string(VPPROX_DATA_DIR) + "/panda.yaml");
+  return m;
+}
+
+vpColVector q0()
+{
+  // config/paper.yaml robot.q0_rad
+  const double q[7] = {0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785};
+  vpColVector v(7);
+  for (unsigned i = 0; i < 7; ++i) v[i] = q[i];
+  return v;
+}
+
+// Joint velocities of the test motions (rad/s): slow, all joints moving, reversed every kFlipEvery steps.
+const double kQdot[7] = {0.10, -0.08, 0.06, 0.10, -0.12, 0.10, 0.15};
+
+/*! The case-study set-up without the configuration loader: the mount of config/paper.yaml
+    (flMe = t(0, 0, 0.05) Rxyz(-90, 0, 0) deg), the robot at q0, a 0.8 m x 0.8 m board 0.22 m in
+    front of the array (along -y of F_E, where the sensors look), tilted by 8 deg about x of F_E,
+    so that the loop has something to correct. */
+struct Scene {
+  explicit Scene(bool redundant, int solverIterations = vpRobotPandaSimParams().solverIterations,
+                 bool contact = true)
+    : array(redundant ? vpProximityArray::paperRedundant() : vpProximityArray::paperMinimal()),
+      robot(model(), paramsWith(solverIterations, contact)), sensors(array), task(vpprox_bench::makeOurTask(array))
+  {
+    robot.set_flMe(vpHomogeneousMatrix(vpTranslationVector(0.0, 0.0, 0.05),
+                                       vpRotationMatrix(vpRxyzVector(vpMath::rad(-90.0), 0.0, 0.0))));
+    robot.setPosition(q0());
+    vpRotationMatrix eRt;  // columns x_t = x_E, y_t = -z_E, z_t = y_E (the board faces the array)
+    eRt[0][0] = 1.0; eRt[0][1] = 0.0;  eRt[0][2] = 0.0;
+    eRt[1][0] = 0.0; eRt[1][1] = 0.0;  eRt[1][2] = 1.0;
+    eRt[2][0] = 0.0; eRt[2][1] = -1.0; eRt[2][2] = 0.0;
+    const vpRotationMatrix tilt(vpRxyzVector(vpMath::rad(8.0), 0.0, 0.0));
+    const vpHomogeneousMatrix eMt(vpTranslationVector(0.0, -0.22, 0.0), tilt * eRt);
+    robot.setTarget(robot.get_fMe() * eMt, 0.8, 0.8);
+    if (!sensors.read(robot) || !sensors.read(robot)->allHit())
+      throw std::runtime_error("bench scene: a sensor does not see the target");
+    deltaStarK.resize(static_cast<Eigen::Index>(array.size()));
+    const vpColVector ds = array.desiredReadings(vpprox_bench::kDesiredDistance);
+    for (unsigned i = 0; i < array.size(); ++i) deltaStarK[i] = ds[i];
+  }
+  static vpRobotPandaSimParams paramsWith(int iterations, bool contact)
+  {
+    vpRobotPandaSimParams p;
+    p.solverIterations = iterations;
+    p.robotTargetContact = contact;
+    return p;
+  }
+
+  vpProximityArray array;
+  vpRobotPandaSim robot;
+  vpSimProximitySensors sensors;
+  vpServoProximity task;
+  K::VecN deltaStarK;
+};
+
+// ---- the pieces of one control step of the runner, as functions shared by the benchmarks ----
+struct ControlScratch {
+  vpColVector delta, deltaTrue, nT{vpColVector(3)}, v{vpColVector(6, 0.0)}, q{vpColVector(7)};
+  K::VecN deltaTrueK;
+  K::Reduced trueReduced;
+  K::Mat36 Ltrue;
+  K::Gershgorin gersh;
+  K::Vec3 eTrue;
+  double row[3 * 16 + 64];
+  explicit ControlScratch(unsigned n) : delta(n), deltaTrue(n), deltaTrueK(n) {}
+};
+
+bool readSensors(Scene &s, ControlScratch &c)
+{
+  const std::optional<vpSimProximityScan> &scan = s.sensors.read(s.robot);
+  if (!scan || !scan->allHit()) return false;
+  for (unsigned i = 0; i < s.array.size(); ++i) {
+    c.delta[i] = *scan->readings[i].measured;
+    c.deltaTrue[i] = *scan->readings[i].trueDistance;
+    c.deltaTrueK[i] = c.deltaTrue[i];
+  }
+  return true;
+}
+void targetNormal(Scene &s, ControlScratch &c)
+{
+  const vpPlane ePlane = s.robot.getTargetPlaneInE();
+  c.nT[0] = ePlane.getA();
+  c.nT[1] = ePlane.getB();
+  c.nT[2] = ePlane.getC();
+}
+void control(Scene &s, ControlScratch &c) { s.task.computeControlLaw(c.delta, c.nT, c.v); }  // case I: n^ = n
+void stabilityCriterion(Scene &s, ControlScratch &c)
+{
+  const K::Vec3 n(c.nT[0], c.nT[1], c.nT[2]);
+  if (K::reduce(s.array.geometry(), c.deltaTrueK, n, c.trueReduced) != K::Status::Ok)
+    throw std::runtime_error("bench: degenerate true model");
+  K::interaction(c.trueReduced, c.Ltrue);
+  const K::Mat3 M = c.Ltrue * s.task.inverse();
+  K::gershgorin(M, c.gersh);
+  K::taskError(s.array.geometry(), c.deltaTrueK, s.deltaStarK, c.eTrue);
+}
+void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
+{
+  // the runner's row: t, e, e_true, v, delta, delta_true, n_T, n^_T, criterion, lambda_min, q, t_E, theta u
+  s.robot.getPosition(vpRobot::JOINT_STATE, c.q);
+  const vpHomogeneousMatrix fMe = s.robot.get_fMe();
+  const vpThetaUVector tu(fMe);
+  const K::Vec3 &e = s.task.e();
+  const unsigned N = s.array.size();
+  int k = 0;
+  c.row[k++] = t;
+  for (int i = 0; i < 3; ++i) c.row[k++] = e[i];
+  for (int i = 0; i < 3; ++i) c.row[k++] = c.eTrue[i];
+  for (unsigned i = 0; i < 6; ++i) c.row[k++] = c.v[i];
+  for (unsigned i = 0; i < N; ++i) c.row[k++] = c.delta[i];
+  for (unsigned i = 0; i < N; ++i) c.row[k++] = c.deltaTrue[i];
+  for (unsigned i = 0; i < 3; ++i) c.row[k++] = c.nT[i];
+  for (unsigned i = 0; i < 3; ++i) c.row[k++] = c.nT[i];
+  c.row[k++] = c.gersh.criterion;
+  c.row[k++] = c.gersh.lambdaMin;
+  for (unsigned i = 0; i < 7; ++i) c.row[k++] = c.q[i];
+  for (unsigned i = 0; i < 3; ++i) c.row[k++] = fMe[i][3];
+  for (unsigned i = 0; i < 3; ++i) c.row[k++] = tu[i];
+  if (log.isOpen()) {
+    log.add(c.row, k);
+    log.endRow();
+  }
+}
+
+// ---------------------------------------------------------------- physics
+void bareStep(benchmark::State &state, bool limits)
+{
+  vpBenchBareBullet bare(model(), static_cast<int>(state.range(0)), limits);
+  const vpColVector q = q0();
+  bare.setPosition(q.data);
+  double qd[7];
+  long n = 0;
+  for (auto _ : state) {
+    if (n++ % kFlipEvery == 0) {
+      const double sgn = ((n / kFlipEvery) % 2) ? -1.0 : 1.0;
+      for (int i = 0; i < 7; ++i) qd[i] = sgn * kQdot[i];
+      bare.setVelocityTargets(qd);
+    }
+    bare.step();
+  }
+  double qq[7], qv[7];
+  bare.getJoints(qq, qv);
+  benchmark::DoNotOptimize(qq[0]);
+}
+void BM_BareBulletStep(benchmark::State &s) { bareStep(s, true); }
+void BM_BareBulletStep_NoLimitConstraints(benchmark::State &s) { bareStep(s, false); }
+BENCHMARK(BM_BareBulletStep)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareBulletStep_NoLimitConstraints)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+
+// robot.step() with a joint-velocity command: Bullet + the simulator's wrapper + the target board
+// in the broadphase. Arm-board contact is off here (the motion of this benchmark is not the loop's,
+// so contact pairs would differ); its cost is measured in the closed loop (contact:1 vs contact:0).
+void BM_SimStep_JointCommand(benchmark::State &state)
+{
+  Scene s(false, static_cast<int>(state.range(0)), false);
+  vpColVector qd(7);
+  long n = 0;
+  for (auto _ : state) {
+    if (n++ % kFlipEvery == 0) {
+      const double sgn = ((n / kFlipEvery) % 2) ? -1.0 : 1.0;
+      for (unsigned i = 0; i < 7; ++i) qd[i] = sgn * kQdot[i];
+      s.robot.setVelocity(vpRobot::JOINT_STATE, qd);
+    }
+    s.robot.step();
+  }
+}
+BENCHMARK(BM_SimStep_JointCommand)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+
+// robot.step() with a twist of F_E: adds the Cartesian-to-joint conversion (FK, Jacobian,
+// sigma_min by a 6x6 eigen-solve, LDLT solve) at every physics step.
+void BM_SimStep_CartesianCommand(benchmark::State &state)
+{
+  Scene s(false, static_cast<int>(state.range(0)), false);
+  vpColVector v(6, 0.0);
+  long n = 0;
+  for (auto _ : state) {
+    if (n++ % kFlipEvery == 0) {
+      const double sgn = ((n / kFlipEvery) % 2) ? -1.0 : 1.0;
+      v[0] = 0.02 * sgn;
+      v[1] = -0.02 * sgn;
+      v[5] = 0.05 * sgn;
+      s.robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);
+    }
+    s.robot.step();
+  }
+}
+BENCHMARK(BM_SimStep_CartesianCommand)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------- 100 Hz pieces (per call)
+// sensors.read(robot): one rayTest per sensor + noise + queue. It samples only when the simulated
+// time has advanced, so a physics step (not timed) separates the calls.
+void BM_SimSensorsRead(benchmark::State &state)
+{
+  Scene s(state.range(0) != 0);
+  ControlScratch c(s.array.size());
+  for (auto _ : state) {
+    state.PauseTiming();
+    s.robot.step();
+    state.ResumeTiming();
+    if (!readSensors(s, c)) {
+      state.SkipWithError("target lost");
+      break;
+    }
+    benchmark::DoNotOptimize(c.delta.data);
+  }
+}
+BENCHMARK(BM_SimSensorsRead)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The same ray casts without the queue: sampleNow (noise-free, returns a new scan).
+void BM_SimSensorsSampleNow(benchmark::State &state)
+{
+  Scene s(state.range(0) != 0);
+  for (auto _ : state) {
+    vpSimProximityScan scan = s.sensors.sampleNow(s.robot);
+    benchmark::DoNotOptimize(scan.readings.data());
+  }
+}
+BENCHMARK(BM_SimSensorsSampleNow)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_SimTargetNormal(benchmark::State &state)
+{
+  Scene s(false);
+  ControlScratch c(s.array.size());
+  for (auto _ : state) {
+    targetNormal(s, c);
+    benchmark::DoNotOptimize(c.nT.data);
+  }
+}
+BENCHMARK(BM_SimTargetNormal)->Unit(benchmark::kMicrosecond);
+
+void BM_SimControlAndStability(benchmark::State &state)
+{
+  Scene s(state.range(0) != 0);
+  ControlScratch c(s.array.size());
+  readSensors(s, c);
+  targetNormal(s, c);
+  for (auto _ : state) {
+    control(s, c);
+    stabilityCriterion(s, c);
+    benchmark::DoNotOptimize(c.gersh.criterion);
+  }
+}
+BENCHMARK(BM_SimControlAndStability)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_SimLogRow(benchmark::State &state)
+{
+  Scene s(false);
+  ControlScratch c(s.array.size());
+  readSensors(s, c);
+  targetNormal(s, c);
+  control(s, c);
+  stabilityCriterion(s, c);
+  vpCsvLog log;
+  log.open("/dev/null", vpCsvLog::runColumns(static_cast<int>(s.array.size())));
+  double t = 0.0;
+  for (auto _ : state) {
+    logRow(s, c, log, t);
+    t += 0.01;
+  }
+}
+BENCHMARK(BM_SimLogRow)->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------- the whole loop
+/*! One control period of the runner: sensors, normal, law, criterion, log, then 10 physics steps. */
+bool controlPeriod(Scene &s, ControlScratch &c, vpCsvLog &log)
+{
+  if (!readSensors(s, c)) return false;
+  targetNormal(s, c);
+  control(s, c);
+  stabilityCriterion(s, c);
+  logRow(s, c, log, s.robot.getTime());
+  s.robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, c.v);
+  for (int k = 0; k < kPhysicsPerControl; ++k) s.robot.step();
+  return true;
+}
+
+// Per physics step (the benchmark's time is divided by 10: one iteration = one control period).
+void BM_ClosedLoopStep(benchmark::State &state)
+{
+  Scene s(state.range(0) != 0, vpRobotPandaSimParams().solverIterations, state.range(1) != 0);
+  ControlScratch c(s.array.size());
+  vpCsvLog log;
+  log.open("/dev/null", vpCsvLog::runColumns(static_cast<int>(s.array.size())));
+  for (auto _ : state)
+    if (!controlPeriod(s, c, log)) {
+      state.SkipWithError("target lost");
+      break;
+    }
+  state.SetItemsProcessed(state.iterations() * kPhysicsPerControl);
+}
+BENCHMARK(BM_ClosedLoopStep)->ArgNames({"redundant", "contact"})->Args({0, 1})->Args({1, 1})->Args({0, 0})->Unit(benchmark::kMicrosecond);
+
+// A 10 s closed-loop run from a fresh robot (1000 control periods, 10000 physics steps), one core.
+void BM_ClosedLoop10s(benchmark::State &state)
+{
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto s = std::make_unique<Scene>(state.range(0) != 0);
+    ControlScratch c(s->array.size());
+    vpCsvLog log;
+    log.open("/dev/null", vpCsvLog::runColumns(static_cast<int>(s->array.size())));
+    state.ResumeTiming();
+    for (int k = 0; k < 1000; ++k)
+      if (!controlPeriod(*s, c, log)) {
+        state.SkipWithError("target lost");
+        break;
+      }
+    state.PauseTiming();
+    s.reset();
+    state.ResumeTiming();
+  }
+}
+BENCHMARK(BM_ClosedLoop10s)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+}  // namespace
+
+/*! Precondition of the bare-Bullet ratio: the bare world is the same dynamical system as the
+    simulator's arm. Both track the same joint velocities for 300 steps from q0 (no target); the
+    joint positions must agree to 1e-9 rad, and the tracking error must be the simulator's (a world
+    in which Bullet skips the motors would fail here: see vpBenchBareBullet.cpp). */
+bool vpproxBenchSimCheck()
+{
+  bool ok = true;
+  for (int it : {10, 30, 50}) {
+    vpBenchBareBullet bare(model(), it);
+    const vpColVector q = q0();
+    bare.setPosition(q.data);
+    bare.setVelocityTargets(kQdot);
+    vpRobotPandaSimParams p;
+    p.solverIterations = it;
+    vpRobotPandaSim robot(model(), p);
+    robot.setPosition(q);
+    vpColVector qd(7), qr(7), vr(7);
+    for (unsigned i = 0; i < 7; ++i) qd[i] = kQdot[i];
+    robot.setVelocity(vpRobot::JOINT_STATE, qd);
+    double dq = 0.0, errBare = 0.0, errRobot = 0.0, qb[7], vb[7];
+    for (int k = 0; k < 300; ++k) {
+      bare.step();
+      robot.step();
+      bare.getJoints(qb, vb);
+      robot.getPosition(vpRobot::JOINT_STATE, qr);
+      robot.getVelocity(vpRobot::JOINT_STATE, vr);
+      for (unsigned i = 0; i < 7; ++i) {
+        dq = std::max(dq, std::fabs(qb[i] - qr[i]));
+        if (k >= 100) {
+          errBare = std::max(errBare, std::fabs(vb[i] - kQdot[i]));
+          errRobot = std::max(errRobot, std::fabs(vr[i] - kQdot[i]));
+        }
+      }
+    }
+    const bool good = dq <= 1e-9 && std::isfinite(errBare);
+    std::printf("check bare Bullet vs vpRobotPandaSim, %d solver iterations: max |q_bare - q_sim| = %.3g rad over 300 "
+                "steps, velocity tracking error (steps 100-300) bare %.3g, sim %.3g rad/s %s\n",
+                it, dq, errBare, errRobot, good ? "OK" : "MISMATCH");
+    ok = ok && good;
+  }
+  return ok;
+}

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Benchmarks of issue 7: builds in Release, runs vpprox_bench (control step vs vpServo, the closed
+# loop against a bare Bullet step, real-time factor) and times the 16-run suite with 1 and 2 jobs.
+#   scripts/bench.sh                     # everything, build in build-bench/, results in results/
+#   BUILD_DIR=... REPS=5 scripts/bench.sh
+#   BENCH_FILTER='BM_ControlStep' scripts/bench.sh   # only some benchmarks (suite timing still runs)
+#   SKIP_SUITE=1 scripts/bench.sh        # no suite timing
+# Ratios are computed inside vpprox_bench from measurements of the same run (median of REPS
+# repetitions, benchmarks interleaved at random), which is what counts on a shared machine.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh"
+BUILD_DIR="${BUILD_DIR:-$root/build-bench}"
+RESULTS="${RESULTS:-$root/results}"
+REPS="${REPS:-5}"
+JOBS="${JOBS:-$(nproc)}"
+mkdir -p "$RESULTS"
+
+cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DVPPROX_BUILD_BENCH=ON > "$BUILD_DIR.configure.log" 2>&1 ||
+  { cat "$BUILD_DIR.configure.log"; exit 1; }
+targets=(vpprox_bench)
+have_case=0
+if grep -q "vpprox_case" "$root/apps/CMakeLists.txt" 2>/dev/null; then targets+=(vpprox_case); have_case=1; fi
+cmake --build "$BUILD_DIR" -j "$JOBS" --target "${targets[@]}"
+
+echo "== machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1), $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+echo "== load average: $(cut -d' ' -f1-3 /proc/loadavg)"
+bench_args=(--benchmark_repetitions="$REPS" --benchmark_enable_random_interleaving=true
+            --benchmark_report_aggregates_only=false --benchmark_out="$RESULTS/bench.json" --benchmark_out_format=json)
+[ -n "${BENCH_FILTER:-}" ] && bench_args+=(--benchmark_filter="$BENCH_FILTER")
+"$BUILD_DIR/bench/vpprox_bench" "${bench_args[@]}" --benchmark_color=false | tee "$RESULTS/bench.txt"
+
+if [ "${SKIP_SUITE:-0}" != 1 ]; then
+  if [ "$have_case" = 1 ] && [ -x "$BUILD_DIR/apps/vpprox_case" ]; then
+    declare -A wall
+    for j in 1 2; do
+      out="/tmp/bench_results_j$j"
+      rm -rf "$out"
+      t0=$(date +%s.%N)
+      "$BUILD_DIR/apps/vpprox_case" --all --quiet -j "$j" -o "$out"
+      t1=$(date +%s.%N)
+      wall[$j]=$(echo "$t1 - $t0" | bc -l)
+      printf "suite (16 runs), -j %d: %.2f s wall\n" "$j" "${wall[$j]}" | tee -a "$RESULTS/bench.txt"
+    done
+    printf "suite speedup -j 2 vs -j 1: %.2f\n" "$(echo "${wall[1]} / ${wall[2]}" | bc -l)" | tee -a "$RESULTS/bench.txt"
+  else
+    echo "suite: apps/vpprox_case is not built yet, skipped" | tee -a "$RESULTS/bench.txt"
+  fi
+fi
+echo "== summary"
+grep -E "^ratio|^real-time|^suite|MISSED|met$" "$RESULTS/bench.txt" || true
+echo "== full output: $RESULTS/bench.txt, JSON: $RESULTS/bench.json"
