@@ -15,9 +15,10 @@ BUILD_DIR="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
 JOBS="${JOBS:-$(nproc)}"
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/setup.sh installs it)" >&2; exit 2; }
 
+mkdir -p "$BUILD_DIR"
 CC=clang CXX=clang++ cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DVPPROX_BUILD_FUZZ=ON -DVPPROX_BUILD_TESTS=ON -DVPPROX_BUILD_BENCH=OFF > "$BUILD_DIR.configure.log" 2>&1 \
-  || { cat "$BUILD_DIR.configure.log" >&2; exit 1; }
+  -DVPPROX_BUILD_FUZZ=ON -DVPPROX_BUILD_TESTS=ON -DVPPROX_BUILD_BENCH=OFF > "$BUILD_DIR/configure.log" 2>&1 \
+  || { cat "$BUILD_DIR/configure.log" >&2; exit 1; }
 cmake --build "$BUILD_DIR" --target fuzz_config -j "$JOBS"
 bin="$BUILD_DIR/test/fuzz/fuzz_config"
 
