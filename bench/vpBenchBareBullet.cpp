@@ -15,6 +15,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
 
 namespace
 {
@@ -41,6 +43,7 @@ struct vpBenchBareBullet::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btDantzigSolver> dantzig;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
   std::unique_ptr<btMultiBody> mb;
@@ -61,8 +64,8 @@ struct vpBenchBareBullet::Impl {
   }
 };
 
-vpBenchBareBullet::vpBenchBareBullet(const vpPandaModel &model, int solverIterations, bool jointLimits, double dt,
-                                     double gravity)
+vpBenchBareBullet::vpBenchBareBullet(const vpPandaModel &model, int solverIterations, bool jointLimits,
+                                     vpBareSolver solverKind, double dt, double gravity)
   : m_impl(std::make_unique<Impl>())
 {
   Impl &I = *m_impl;
@@ -71,7 +74,12 @@ vpBenchBareBullet::vpBenchBareBullet(const vpPandaModel &model, int solverIterat
   I.config = std::make_unique<btDefaultCollisionConfiguration>();
   I.dispatcher = std::make_unique<btCollisionDispatcher>(I.config.get());
   I.broadphase = std::make_unique<btDbvtBroadphase>();
-  I.solver = std::make_unique<btMultiBodyConstraintSolver>();
+  if (solverKind == vpBareSolver::MLCP_Dantzig) {
+    I.dantzig = std::make_unique<btDantzigSolver>();
+    I.solver = std::make_unique<btMultiBodyMLCPConstraintSolver>(I.dantzig.get());
+  } else {
+    I.solver = std::make_unique<btMultiBodyConstraintSolver>();
+  }
   I.world = std::make_unique<btMultiBodyDynamicsWorld>(I.dispatcher.get(), I.broadphase.get(), I.solver.get(),
                                                        I.config.get());
   I.world->setGravity(btVector3(0, 0, -gravity));

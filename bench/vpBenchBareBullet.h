@@ -15,12 +15,17 @@
 
 #include <visp_proximity/sim/vpPandaModel.h>
 
+/*! Constraint solver of the bare world: the simulator's (projected Gauss-Seidel,
+    btMultiBodyConstraintSolver) or Bullet's direct MLCP solver (btMultiBodyMLCPConstraintSolver
+    with btDantzigSolver), measured as a possible replacement. */
+enum class vpBareSolver { PGS, MLCP_Dantzig };
+
 class vpBenchBareBullet
 {
 public:
   /*! \p jointLimits false: no btMultiBodyJointLimitConstraint (to measure what they cost). */
-  vpBenchBareBullet(const vpPandaModel &model, int solverIterations, bool jointLimits = true, double dt = 1e-3,
-                    double gravity = 9.81);
+  vpBenchBareBullet(const vpPandaModel &model, int solverIterations, bool jointLimits = true,
+                    vpBareSolver solver = vpBareSolver::PGS, double dt = 1e-3, double gravity = 9.81);
   ~vpBenchBareBullet();
   vpBenchBareBullet(const vpBenchBareBullet &) = delete;
   vpBenchBareBullet &operator=(const vpBenchBareBullet &) = delete;

@@ -342,7 +342,9 @@ void printSimSummary(const RatioReporter &rep)
     std::printf("%-48s %9.2f us  (%6.1f %% of the bare step)\n", what, sec * 1e6, 100.0 * sec / b);
   };
   if (rep.has(joint)) line("robot.step() - bare step (joint command)", rep.seconds(joint) - b);
-  if (rep.has(joint) && rep.has(cart)) line("Cartesian-to-joint conversion", rep.seconds(cart) - rep.seconds(joint));
+  if (rep.has(joint) && rep.has(cart))
+    line("robot.step() Cartesian - joint command", rep.seconds(cart) - rep.seconds(joint));
+  if (rep.has("BM_CartesianToJoint")) line("Cartesian-to-joint conversion (alone)", rep.seconds("BM_CartesianToJoint"));
   for (const auto &p : pieces)
     if (rep.has(p[0])) {
       const std::string label = std::string(p[1]) + " / 10";
@@ -373,6 +375,9 @@ void printSimSummary(const RatioReporter &rep)
       std::printf("bare step, %2d iterations: %.2f us with limit constraints, %.2f us without\n", it,
                   rep.seconds(a) * 1e6, rep.seconds(n) * 1e6);
   }
+  if (rep.has("BM_BareBulletStep_MLCP/10"))
+    std::printf("bare step, direct MLCP (Dantzig) solver: %.2f us (%.2f x the 50-iteration PGS step)\n",
+                rep.seconds("BM_BareBulletStep_MLCP/10") * 1e6, rep.seconds("BM_BareBulletStep_MLCP/10") / b);
 }
 #endif
 

@@ -12,6 +12,10 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpRxyzVector.h>
 #include <visp3/core/vpThetaUVector.h>
@@ -165,9 +169,9 @@ void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
 }
 
 // ---------------------------------------------------------------- physics
-void bareStep(benchmark::State &state, bool limits)
+void bareStep(benchmark::State &state, bool limits, vpBareSolver solver = vpBareSolver::PGS)
 {
-  vpBenchBareBullet bare(model(), static_cast<int>(state.range(0)), limits);
+  vpBenchBareBullet bare(model(), static_cast<int>(state.range(0)), limits, solver);
   const vpColVector q = q0();
   bare.setPosition(q.data);
   double qd[7];
@@ -188,6 +192,10 @@ void BM_BareBulletStep(benchmark::State &s) { bareStep(s, true); }
 void BM_BareBulletStep_NoLimitConstraints(benchmark::State &s) { bareStep(s, false); }
 BENCHMARK(BM_BareBulletStep)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BareBulletStep_NoLimitConstraints)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+// A possible replacement of the 50 Gauss-Seidel sweeps: Bullet's direct MLCP (Dantzig) solver
+// (the argument is the PGS fallback's iteration count). Accuracy: vpproxBenchSimCheck().
+void BM_BareBulletStep_MLCP(benchmark::State &s) { bareStep(s, true, vpBareSolver::MLCP_Dantzig); }
+BENCHMARK(BM_BareBulletStep_MLCP)->Arg(10)->Unit(benchmark::kMicrosecond);
 
 // robot.step() with a joint-velocity command: Bullet + the simulator's wrapper + the target board
 // in the broadphase. Arm-board contact is off here (the motion of this benchmark is not the loop's,
@@ -227,6 +235,43 @@ void BM_SimStep_CartesianCommand(benchmark::State &state)
   }
 }
 BENCHMARK(BM_SimStep_CartesianCommand)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+
+// The Cartesian-to-joint conversion of robot.step() alone, as src/sim/vpRobotPandaSim.cpp does it
+// at every physics step (FK, Jacobian of F_E, sigma_min by a 6x6 symmetric eigen-solve, DLS
+// solve by LDLT): the difference of two noisy Bullet timings cannot resolve ~1 us.
+void BM_CartesianToJoint(benchmark::State &state)
+{
+  using Mat67 = Eigen::Matrix<double, 6, 7>;
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  const vpColVector q = q0();
+  const Eigen::Vector3d flTe(0.0, 0.0, 0.05);
+  const Eigen::Matrix3d flRe = Eigen::AngleAxisd(vpMath::rad(-90.0), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  vpPandaPoses poses;
+  Mat67 J;
+  Vec6 tw;
+  tw << 0.02, -0.02, 0.0, 0.0, 0.0, 0.05;
+  double qq[7];
+  for (int i = 0; i < 7; ++i) qq[i] = q[static_cast<unsigned>(i)];
+  long n = 0;
+  for (auto _ : state) {
+    qq[0] = q[0] + 1e-4 * static_cast<double>(n++ % 100);  // not the same input every time
+    model().computePoses(qq, poses);
+    const Eigen::Vector3d fPe = poses.t[8] + poses.R[8] * flTe;
+    vpPandaModel::computeJacobian(poses, fPe, J);
+    const Eigen::Matrix3d fRe = poses.R[8] * flRe;
+    Vec6 fv;
+    fv.head<3>() = fRe * tw.head<3>();
+    fv.tail<3>() = fRe * tw.tail<3>();
+    const Mat6 A = J * J.transpose();
+    const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    benchmark::DoNotOptimize(lmin);
+    const Vec7 targets = J.transpose() * A.ldlt().solve(fv);
+    benchmark::DoNotOptimize(targets.data());
+  }
+}
+BENCHMARK(BM_CartesianToJoint)->Unit(benchmark::kMicrosecond);
 
 // ---------------------------------------------------------------- 100 Hz pieces (per call)
 // sensors.read(robot): one rayTest per sensor + noise + queue. It samples only when the simulated
@@ -394,6 +439,21 @@ bool vpproxBenchSimCheck()
                 "steps, velocity tracking error (steps 100-300) bare %.3g, sim %.3g rad/s %s\n",
                 it, dq, errBare, errRobot, good ? "OK" : "MISMATCH");
     ok = ok && good;
+  }
+  {  // informational: accuracy of the direct MLCP solver (not a precondition of any ratio)
+    vpBenchBareBullet bare(model(), 10, true, vpBareSolver::MLCP_Dantzig);
+    const vpColVector q = q0();
+    bare.setPosition(q.data);
+    bare.setVelocityTargets(kQdot);
+    double err = 0.0, qb[7], vb[7];
+    for (int k = 0; k < 300; ++k) {
+      bare.step();
+      bare.getJoints(qb, vb);
+      if (k >= 100)
+        for (int i = 0; i < 7; ++i) err = std::max(err, std::fabs(vb[i] - kQdot[i]));
+    }
+    std::printf("info  bare Bullet with the MLCP (Dantzig) solver: velocity tracking error (steps 100-300) %.3g rad/s\n",
+                err);
   }
   return ok;
 }

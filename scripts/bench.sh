@@ -18,10 +18,15 @@ mkdir -p "$RESULTS"
 
 cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DVPPROX_BUILD_BENCH=ON > "$BUILD_DIR.configure.log" 2>&1 ||
   { cat "$BUILD_DIR.configure.log"; exit 1; }
-targets=(vpprox_bench)
+cmake --build "$BUILD_DIR" -j "$JOBS" --target vpprox_bench
 have_case=0
-if grep -q "vpprox_case" "$root/apps/CMakeLists.txt" 2>/dev/null; then targets+=(vpprox_case); have_case=1; fi
-cmake --build "$BUILD_DIR" -j "$JOBS" --target "${targets[@]}"
+if [ "${SKIP_SUITE:-0}" != 1 ]; then
+  if cmake --build "$BUILD_DIR" -j "$JOBS" --target vpprox_case > "$BUILD_DIR.case-build.log" 2>&1; then
+    have_case=1
+  else
+    echo "bench: vpprox_case does not build (see $BUILD_DIR.case-build.log); the suite timing is skipped"
+  fi
+fi
 
 echo "== machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1), $(date -u +%Y-%m-%dT%H:%M:%SZ)"
 echo "== load average: $(cut -d' ' -f1-3 /proc/loadavg)"
