@@ -141,31 +141,50 @@ desired:
   distance_m: 0.20
 
 # ---------------------------------------------------------------------------------------------
-# scene: the planar target, a box, in the base frame F_B.
+# initial: the initial pose of F_E (Section IV: "the proximity signal readings are near 50 cm"),
+# relative to the desired pose: moved back along y_E until its origin is distance_m from the plane,
+# then turned by rx_deg about x_E and rz_deg about z_E (the two rotations the task controls; a
+# turn about y_E, the plane normal, would change nothing the sensors see). The joint
+# configuration is the inverse kinematics of that pose, started from robot.q0_rad; the run is
+# refused (no file written) when it is not reachable within the joint limits.
+#   distance_m: > 0 (m). 0.57 m: the ring sensors, 7 cm from the origin, then read about 50 cm.
+#   rx_deg, rz_deg: (-90, 90) (deg). 10 deg each: a moderate misalignment in both tilt
+#                   directions, chosen once and kept for every case (not tuned per case).
+# ---------------------------------------------------------------------------------------------
+initial:
+  distance_m: 0.57
+  rx_deg: 10
+  rz_deg: 10
+
+# ---------------------------------------------------------------------------------------------
+# scene: the planar target board, in the base frame F_B (x forward, y lateral, z up).
 #   target.position_m: centre of the sensed face in F_B (m), finite, |.| <= 3
-#   target.size_m:     (thickness along x_T, width along y_T, height along z_T) (m), each in (0, 5]
-#   target.tilt_deg:   rotation of the target about the base y axis (deg, |tilt| < 90): F_T =
-#                      Trans(position_m) R_y(tilt). The sensed face is the -x_T face, facing the
-#                      robot, outward normal in F_B (-cos tilt, 0, sin tilt): tilt 0 is a vertical
-#                      wall facing the robot, tilt 30 leans its top away from the robot so that
-#                      the face looks 30 deg upward (Section IV: "a planar target at an orientation
-#                      of 30 deg wrt. the lateral axis of the base frame").
-# The face centre (0.85, 0, 0.40) puts the desired pose (20 cm in front of the face, at
-# (0.68, 0, 0.50)) and a pose with 50 cm readings (about (0.42, 0, 0.65)) well inside the Panda's
-# workspace; the 0.8 m x 0.8 m face keeps every ray on it (spread about 0.4 m at 50 cm) and its
-# lower edge above the floor (z = 0.05).
+#   target.size_m:     (width along x_T, height along y_T) of the board (m), each in (0, 5]
+#   target.tilt_deg:   tilt of the board from the horizontal about the base's lateral axis y_B
+#                      (deg, |tilt| < 90), its face turned toward the robot: F_T =
+#                      Trans(position_m) R_y(-tilt), sensed face +z_T, normal in F_B
+#                      (-sin tilt, 0, cos tilt). Section IV: "a planar target at an orientation of
+#                      30 deg wrt. the lateral axis of the base frame". The paper does not say from
+#                      which reference the 30 deg is counted; we count it from the horizontal. The
+#                      other reading (a wall leaning back 30 deg) makes the Panda point its flange
+#                      nearly horizontally (joint 6 near 3.1 rad) and was measured to stop case I
+#                      at a low-manipulability configuration (sigma_min(fJe) < 0.05) after 2 s: not a
+#                      set-up the authors could have used (see docs/differences.md).
+# The face centre (0.60, 0, 0.25) puts the desired pose (20 cm above the face) and the initial
+# pose (57 cm) in the middle of the Panda's workspace with the flange pointing down and forward;
+# the 0.8 m x 0.8 m board keeps every ray on it and its lower edge 5 cm above the base plane.
 # ---------------------------------------------------------------------------------------------
 scene:
   target:
-    position_m: [0.85, 0.0, 0.40]
-    size_m: [0.02, 0.8, 0.8]
+    position_m: [0.60, 0.0, 0.25]
+    size_m: [0.8, 0.8]
     tilt_deg: 30
 
 # ---------------------------------------------------------------------------------------------
 # robot: the Franka Emika Panda
 #   model_file:          robot description, relative to the repository root
-#   q0_rad:              initial joint configuration (7 values, rad), each within the Panda's
-#                        joint limits (Franka documentation, see data/panda.yaml)
+#   q0_rad:              seed of the inverse kinematics of the initial pose (7 values, rad), each
+#                        within the Panda's joint limits (Franka documentation, see data/panda.yaml)
 #   mount.translation_m: origin of F_E in the flange frame (m), |.| <= 0.5
 #   mount.rxyz_deg:      rotation flange -> F_E, R = Rx(a) Ry(b) Rz(c) (deg, ViSP vpRxyzVector);
 #                        Rx(-90) gives y_E = -z_flange, so the sensors (alpha 250-290 deg, i.e.
@@ -176,8 +195,8 @@ scene:
 # ---------------------------------------------------------------------------------------------
 robot:
   model_file: data/panda.yaml
-  # TODO(lead): placeholder, to be computed with the simulator so that the readings are near
-  # 50 cm (Section IV) with F_E not parallel to the plane. Do not tune it per case.
+  # Seed of the inverse kinematics of the initial pose (see initial:): an elbow-up configuration
+  # with the flange pointing forward and down, within the joint limits.
   q0_rad: [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785]
   mount:
     translation_m: [0.0, 0.0, 0.05]

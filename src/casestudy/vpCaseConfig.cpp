@@ -726,7 +726,7 @@ void readScene(const Reader &R, MapView &root, vpCaseConfig &cfg)
             {"position_m", "size_m", "tilt_deg"});
   readVector(R, t.req("position_m", "3 numbers in [-3, 3]"), "scene.target.position_m", cfg.scene.position_m, 3,
              closed(-3.0, 3.0));
-  readVector(R, t.req("size_m", "3 numbers in (0, 5]"), "scene.target.size_m", cfg.scene.size_m, 3,
+  readVector(R, t.req("size_m", "2 numbers in (0, 5]"), "scene.target.size_m", cfg.scene.size_m, 2,
              openClosed(0.0, 5.0));
   cfg.scene.tilt_deg = readNumber(R, t.req("tilt_deg", open(-90, 90).text()), "scene.target.tilt_deg", open(-90.0, 90.0));
 }
@@ -1060,9 +1060,10 @@ vpCaseConfig buildConfig(const std::string &text, const std::string &name,
   cfg.overrides = overrides;
   try {
     if (!doc.IsDefined() || doc.IsNull())
-      R.failFile("the file is empty; allowed: a map with keys arrays, cases, control, sensors, desired, scene, robot, "
-                 "stop, output");
-    MapView root(R, doc, "", {"arrays", "cases", "control", "sensors", "desired", "scene", "robot", "stop", "output"});
+      R.failFile("the file is empty; allowed: a map with keys arrays, cases, control, sensors, desired, initial, scene, "
+                 "robot, stop, output");
+    MapView root(R, doc, "",
+                 {"arrays", "cases", "control", "sensors", "desired", "initial", "scene", "robot", "stop", "output"});
     {
       MapView am(R, root.req("arrays", "a map of named arrays"), "arrays", {});
       const auto entries = am.entries();
@@ -1086,6 +1087,14 @@ vpCaseConfig buildConfig(const std::string &text, const std::string &name,
     {
       MapView m(R, root.req("desired", "a map {distance_m}"), "desired", {"distance_m"});
       cfg.desired_distance_m = readNumber(R, m.req("distance_m", gt(0).text()), "desired.distance_m", openClosed(0.0, 10.0));
+    }
+    {
+      MapView m(R, root.req("initial", "a map {distance_m, rx_deg, rz_deg}"), "initial",
+                {"distance_m", "rx_deg", "rz_deg"});
+      cfg.initial.distance_m =
+          readNumber(R, m.req("distance_m", gt(0).text()), "initial.distance_m", openClosed(0.0, 10.0));
+      cfg.initial.rx_deg = readNumber(R, m.req("rx_deg", open(-90.0, 90.0).text()), "initial.rx_deg", open(-90.0, 90.0));
+      cfg.initial.rz_deg = readNumber(R, m.req("rz_deg", open(-90.0, 90.0).text()), "initial.rz_deg", open(-90.0, 90.0));
     }
     readScene(R, root, cfg);
     readRobot(R, root, cfg);

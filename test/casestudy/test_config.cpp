@@ -312,7 +312,7 @@ TEST(CaseConfigErrors, NotFinite)
   expectError(edited("lambda: 0.8", "lambda: .inf"), "inf", {"key 'control.lambda'", ".inf is not finite", "> 0"});
   expectError(edited("lambda: 0.8", "lambda: -.Inf"), "minf", {"key 'control.lambda'", "-.Inf is not finite"});
   expectError(edited("lambda: 0.8", "lambda: 1e999"), "overflow", {"key 'control.lambda'", "1e999 is not finite"});
-  expectError(edited("position_m: [0.85, 0.0, 0.40]", "position_m: [0.85, .NaN, 0.40]"), "pos_nan",
+  expectError(edited("position_m: [0.60, 0.0, 0.25]", "position_m: [0.60, .NaN, 0.25]"), "pos_nan",
               {"key 'scene.target.position_m[1]'", ".NaN is not finite"});
 }
 

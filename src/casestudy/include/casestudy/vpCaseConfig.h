@@ -99,12 +99,12 @@ struct vpCaseSensorsConfig {
 };
 
 struct vpCaseSceneConfig {
-  /*! Target frame F_T in the base frame F_B: F_T = Trans(position_m) * R_y(tilt_deg). The target
-      is a box of size_m = (thickness along x_T, width along y_T, height along z_T) whose sensed
-      face is its -x_T face, centred on position_m; outward normal in F_B
-      (-cos tilt, 0, sin tilt). */
+  /*! The target board in the base frame F_B: a rectangle of size_m = (width along x_T, height
+      along y_T) centred on position_m, the horizontal plane turned by tilt_deg about the base's
+      lateral axis y_B so that its face turns toward the robot: F_T = Trans(position_m) R_y(-tilt),
+      sensed face +z_T, normal in F_B (-sin tilt, 0, cos tilt). */
   double position_m[3]{0.0, 0.0, 0.0};
-  double size_m[3]{0.0, 0.0, 0.0};
+  double size_m[2]{0.0, 0.0};
   double tilt_deg{30.0};
 };
 
@@ -124,6 +124,16 @@ struct vpCaseStopConfig {
   bool end_on_convergence{false};        //!< stop the run once converged (else run duration_s)
 };
 
+/*! The initial pose of F_E, relative to the desired one (Section IV: "readings near 50 cm"): the
+    desired pose moved back along y_E to distance_m from the plane, then turned by rx_deg about
+    x_E and rz_deg about z_E (the two rotations the task controls). The initial joint
+    configuration is its inverse kinematics from robot.q0_rad (the seed). */
+struct vpCaseInitialConfig {
+  double distance_m{0.57};  //!< > 0 (m)
+  double rx_deg{10.0};      //!< (-90, 90) (deg)
+  double rz_deg{10.0};      //!< (-90, 90) (deg)
+};
+
 /*! The whole, validated configuration. */
 struct vpCaseConfig {
   std::vector<vpCaseArrayConfig> arrays;
@@ -131,6 +141,7 @@ struct vpCaseConfig {
   vpCaseControlConfig control;
   vpCaseSensorsConfig sensors;
   double desired_distance_m{0.20}; //!< desired pose: F_E parallel to the plane at this distance along y_E
+  vpCaseInitialConfig initial;
   vpCaseSceneConfig scene;
   vpCaseRobotConfig robot;
   vpCaseStopConfig stop;

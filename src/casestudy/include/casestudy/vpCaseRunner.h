@@ -1,0 +1,66 @@
+/*!
+  \file vpCaseRunner.h
+  \brief One closed-loop case-study run (Section IV of Thomas & Chaumette, RA-L 2023): the
+  simulated Panda, the ray-cast sensors, the servo task, the stability criterion and the CSV log.
+*/
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <visp_proximity/sim/vpSimProximitySensors.h>
+
+#include <casestudy/vpCaseConfig.h>
+
+/*! How a run ended. Every status but Converged and NotConverged stops the run early, with the
+    robot brought to rest (zero velocity) and every CSV row written so far kept. */
+enum class vpRunStatus {
+  Converged,     //!< noise-free |e| below the threshold during the last hold seconds
+  NotConverged,  //!< ran the whole duration without meeting the convergence rule
+  Diverged,      //!< noise-free |e| > divergence_factor |e(0)|
+  TargetLost,    //!< a sensor saw nothing (no hit or beyond max range)
+  JointLimit,    //!< the robot reached a joint position limit
+  Singular,      //!< interaction matrix singular (eq. 21) or robot at a singularity
+  NonFinite      //!< a NaN or inf appeared in a computed quantity
+};
+const char *toString(vpRunStatus s);
+
+/*! What to run: one case, one array, one law. */
+struct vpRunSpec {
+  int caseId{1};
+  std::string array{"minimal"};
+  vpCaseLaw law{vpCaseLaw::classical};
+  std::string csvPath;               //!< per-step CSV (README contract); empty: no CSV
+  std::string snapshotPrefix;        //!< "<prefix>-initial.png" / "-final.png"; empty: none
+  std::string videoPath;             //!< .avi video; empty: none
+  double videoFps{25.0};
+};
+
+/*! Summary of one run (a row of results/summary.csv). */
+struct vpRunResult {
+  vpRunSpec spec;
+  vpRunStatus status{vpRunStatus::NotConverged};
+  std::string message;                   //!< why it stopped, for a person
+  double tEnd{0.0};                      //!< time of the last logged step (s)
+  int steps{0};                          //!< logged control steps
+  double initialErrorTrue{0.0};          //!< ||e_true(0)|| (m)
+  double finalErrorTrue{0.0};            //!< ||e_true|| at the last step (m)
+  std::optional<double> timeToConverge;  //!< first t after which max_i |e_true_i| < threshold
+  double minCriterion{0.0};              //!< min over the run of min(O_i - rho_i), eq. (18)
+  double minLambdaMin{0.0};              //!< min over the run of lambda_m, eq. (16)
+  std::vector<double> initialReadings;   //!< noise-free readings at t = 0 (m)
+};
+
+/*! The laws' names in files and on the command line: "classical", "new". */
+const char *toString(vpCaseLaw law);
+/*! "hit", "out of range", "no hit". */
+const char *toString(vpSimRangeStatus s);
+
+/*! Runs \p spec with \p cfg (already validated). Throws vpConfigError when the configuration
+    cannot be set up physically (initial pose unreachable, target not seen at start): in that case
+    no file is written. */
+vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec);
+
+/*! Writes results/summary.csv (one row per run, columns documented in the README). */
+void writeSummary(const std::string &path, const std::vector<vpRunResult> &results);

@@ -1,0 +1,55 @@
+/*!
+  \file vpCaseScene.h
+  \brief The physical set-up of the case study derived from a validated configuration: the Panda
+  model, the robot settings, the array mount, the target board, the sensors' settings, the
+  desired pose and the initial joint configuration (inverse kinematics of the initial pose).
+*/
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <visp_proximity/vpProximityArray.h>
+#include <visp_proximity/sim/vpPandaModel.h>
+#include <visp_proximity/sim/vpRobotPandaSim.h>
+#include <visp_proximity/sim/vpSimProximitySensors.h>
+
+#include <casestudy/vpCaseConfig.h>
+
+class vpCaseScene
+{
+public:
+  /*! \throw vpConfigError when the model file cannot be loaded or the initial pose is not
+      reachable (inverse kinematics fails or leaves the joint limits), naming the keys. */
+  explicit vpCaseScene(const vpCaseConfig &cfg);
+
+  /*! The servo library's array from a configured array and a set of (true or estimated) extrinsics. */
+  static vpProximityArray makeArray(const vpCaseArrayConfig &array, const std::vector<vpCaseSensorExtrinsics> &ext);
+
+  const vpPandaModel &model() const { return m_model; }
+  const vpRobotPandaSimParams &robotParams() const { return m_robotParams; }
+  const vpSimProximitySensorsParams &sensorParams() const { return m_sensorParams; }
+  const vpHomogeneousMatrix &flMe() const { return m_flMe; }
+  const vpHomogeneousMatrix &fMt() const { return m_fMt; }   //!< board frame, plane z = 0, +z toward the robot
+  double targetWidth() const { return m_width; }
+  double targetHeight() const { return m_height; }
+  const vpHomogeneousMatrix &fMe_desired() const { return m_fMe_desired; }
+  const vpHomogeneousMatrix &fMe_initial() const { return m_fMe_initial; }
+  const vpColVector &initialJoints() const { return m_q0; }
+
+  /*! Damped least-squares inverse kinematics of F_E from \p seed; returns false if it does not
+      converge to 1e-9 (m, rad) within the joint limits. */
+  static bool inverseKinematics(const vpPandaModel &model, const vpHomogeneousMatrix &flMe,
+                                const vpHomogeneousMatrix &fMe_target, const vpColVector &seed, vpColVector &q);
+
+private:
+  vpPandaModel m_model;
+  vpRobotPandaSimParams m_robotParams;
+  vpSimProximitySensorsParams m_sensorParams;
+  vpHomogeneousMatrix m_flMe, m_fMt, m_fMe_desired, m_fMe_initial;
+  double m_width{0.0}, m_height{0.0};
+  vpColVector m_q0;
+};
