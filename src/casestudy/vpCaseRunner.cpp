@@ -180,6 +180,11 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
       deltaTrue[i] = *truth.readings[i].trueDistance;
       deltaTrueK[i] = deltaTrue[i];
     }
+    if (spec.perturbReadings) spec.perturbReadings(t, delta);
+    if (!allFinite(delta.data, static_cast<int>(N))) {
+      stop(vpRunStatus::NonFinite, "non-finite measured reading at t = " + std::to_string(t) + " s");
+      break;
+    }
     // 2. True normal in F_E (toward the sensors) and its estimate n^_T = R_z(theta) n_T.
     const vpPlane ePlane = robot.getTargetPlaneInE();
     nT[0] = ePlane.getA();
@@ -191,8 +196,13 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
     try {
       task.computeControlLaw(delta, nHat, v);
     } catch (const vpProximityException &ex) {
-      stop(ex.getCode() == vpProximityException::sensorNotFacing ? vpRunStatus::TargetLost : vpRunStatus::Singular,
-           std::string("control law at t = ") + std::to_string(t) + " s: " + ex.getStringMessage());
+      // l ~ 0 (eq. 21): singular; a sensor axis parallel to / facing away from the estimated plane:
+      // the target is lost for the model; anything else is a non-finite or invalid quantity.
+      const int code = ex.getCode();
+      const vpRunStatus st = code == vpProximityException::degenerateGeometry ? vpRunStatus::Singular
+                             : code == vpProximityException::sensorNotFacing  ? vpRunStatus::TargetLost
+                                                                              : vpRunStatus::NonFinite;
+      stop(st, std::string("control law at t = ") + std::to_string(t) + " s: " + ex.getStringMessage());
       break;
     }
     // 4. Criterion: closed-loop matrix of the law in use, true L_e times the inverse used (eq. 14, 28-29).

@@ -5,9 +5,12 @@
 */
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <visp3/core/vpColVector.h>
 
 #include <visp_proximity/sim/vpSimProximitySensors.h>
 
@@ -35,6 +38,9 @@ struct vpRunSpec {
   std::string snapshotPrefix;        //!< "<prefix>-initial.png" / "-final.png"; empty: none
   std::string videoPath;             //!< .avi video; empty: none
   double videoFps{25.0};
+  /*! Fault injection for tests only: called at each control step with the time and the measured
+      readings (N, m) before the law uses them; may change them (e.g. to NaN). */
+  std::function<void(double t, vpColVector &delta)> perturbReadings;
 };
 
 /*! Summary of one run (a row of results/summary.csv). */
