@@ -138,6 +138,16 @@ def main():
         for f in shown:
             out.append(f"![{os.path.basename(f)}]({f})")
         out.append("")
+    smap = os.path.join(res, "stability_map.txt")
+    if os.path.exists(smap):
+        out += ["## Where the stability boundary lies (no simulation)", "",
+                "`vpprox_stability_map` evaluates the criterion of the law in use at the desired pose and at the "
+                "configured initial pose, noise-free, sweeping the normal error theta (exact extrinsics, the "
+                "case IV family) and the alpha error (+a on ring 1, -a on ring 2, r^ = d^ = 1.2: the case II/III "
+                "family). First error at which each quantity is <= 0:", "", "```"]
+        with open(smap) as f:
+            out += [line.rstrip() for line in f if not line.startswith("vpprox_stability_map:")]
+        out += ["```", "", "![stability_map.png](figures/stability_map.png)", ""]
     notes = os.path.join(root, "docs", "differences.md")
     if os.path.exists(notes):
         out += ["## Differences from the paper and their likely causes", ""]

@@ -101,7 +101,43 @@ def main():
         fig.savefig(out, dpi=80)
         plt.close(fig)
         written.append(out)
+    out = plot_stability_map(results, figdir)
+    if out:
+        written.append(out)
     print(f"plot_results: wrote {len(written)} figures in {figdir}")
+
+
+def plot_stability_map(results, figdir):
+    """results/stability_map.csv (vpprox_stability_map) -> figures/stability_map.png."""
+    path = os.path.join(results, "stability_map.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharey="row")
+    styles = {("minimal", "classical"): "C0-", ("minimal", "new"): "C1-",
+              ("redundant", "classical"): "C0--", ("redundant", "new"): "C1--"}
+    for r_i, sweep in enumerate(("theta", "alpha")):
+        for c_i, pose in enumerate(("desired", "initial")):
+            ax = axes[r_i][c_i]
+            for (arr, law), st in styles.items():
+                pts = [(float(r["error_deg"]), float(r["criterion"])) for r in rows
+                       if r["sweep"] == sweep and r["pose"] == pose and r["array"] == arr and r["law"] == law]
+                if pts:
+                    ax.plot([p[0] for p in pts], [p[1] for p in pts], st, lw=1.2, label=f"{arr}, {law}")
+            ax.axhline(0.0, color="gray", lw=0.6)
+            ax.set_title(f"{pose} pose", fontsize=9)
+            ax.set_xlabel("normal error theta (deg), exact extrinsics" if sweep == "theta"
+                          else "alpha error (deg), r^ = d^ = 1.2 r, d, exact normal")
+            ax.set_ylabel("min(O_i - rho_i)")
+            ax.grid(True, lw=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle("Stability criterion (eq. 18) versus the model errors (no simulation)", fontsize=10)
+    fig.tight_layout()
+    out = os.path.join(figdir, "stability_map.png")
+    fig.savefig(out, dpi=80)
+    plt.close(fig)
+    return out
 
 
 if __name__ == "__main__":

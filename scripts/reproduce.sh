@@ -11,10 +11,11 @@ BUILD_DIR="${BUILD_DIR:-$root/build}"
 RESULTS="${RESULTS:-$root/results}"
 RENDER="${RENDER:-1}"
 cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$BUILD_DIR" -j "$(nproc)" --target vpprox_case
+cmake --build "$BUILD_DIR" -j "$(nproc)" --target vpprox_case vpprox_stability_map
 render_opt=()
 [ "$RENDER" = "1" ] && render_opt=(--render)
 "$BUILD_DIR/apps/vpprox_case" --all --config "$root/config/paper.yaml" --output "$RESULTS" "${render_opt[@]}"
+"$BUILD_DIR/apps/vpprox_stability_map" --config "$root/config/paper.yaml" --output "$RESULTS" | tee "$RESULTS/stability_map.txt"
 /usr/bin/python3 "$root/scripts/plot_results.py" "$RESULTS"
 /usr/bin/python3 "$root/scripts/make_report.py" "$RESULTS"
 echo "reproduce: see $RESULTS/REPORT.md"
