@@ -103,7 +103,7 @@ cases:
 #   duration_s:  length of one run (s), > 0 and >= period_s. 10 s = 8 time constants 1/lambda:
 #                exp(-8) = 3e-4 of the initial error, far below the 5 mm noise.
 #   interaction: where L_e is evaluated: current (at the current readings and normal estimate, as
-#                in the paper), desired, or mean
+#                in the paper) or desired (at delta* and the normal estimate, as vpServo::DESIRED)
 # ---------------------------------------------------------------------------------------------
 control:
   lambda: 0.8

@@ -696,10 +696,10 @@ void readControl(const Reader &R, MapView &root, vpCaseConfig &cfg)
     readNumber(R, m.req("duration_s", openClosed(0, 3600).text()), "control.duration_s", openClosed(0.0, 3600.0));
   const YAML::Node inter = m.get("interaction");
   if (inter.IsDefined()) {
-    const std::string s = readEnum(R, inter, "control.interaction", {"current", "desired", "mean"});
-    cfg.control.interaction = s == "current" ? vpCaseInteraction::current
-                              : s == "desired" ? vpCaseInteraction::desired
-                                               : vpCaseInteraction::mean;
+    // vpServoProximity evaluates L_e at the current or at the desired readings (as vpServo's
+    // CURRENT / DESIRED); a mean of both is not offered by the task class, so it is not accepted.
+    const std::string s = readEnum(R, inter, "control.interaction", {"current", "desired"});
+    cfg.control.interaction = s == "current" ? vpCaseInteraction::current : vpCaseInteraction::desired;
   }
 }
 

@@ -79,8 +79,8 @@ struct vpCaseDefinition {
     v = -lambda L^- e (Section III-B). */
 enum class vpCaseLaw { classical, newLaw };
 /*! Where the interaction matrix is evaluated (ViSP convention): at the current readings and
-    normal estimate, at the desired ones, or the mean of both. */
-enum class vpCaseInteraction { current, desired, mean };
+    normal estimate, or at the desired ones (vpServoProximity::CURRENT / DESIRED). */
+enum class vpCaseInteraction { current, desired };
 
 struct vpCaseControlConfig {
   double lambda{0.8};                //!< gain (> 0), Section IV
