@@ -37,17 +37,23 @@ bench_args=(--benchmark_repetitions="$REPS" --benchmark_enable_random_interleavi
 
 if [ "${SKIP_SUITE:-0}" != 1 ]; then
   if [ "$have_case" = 1 ] && [ -x "$BUILD_DIR/apps/vpprox_case" ]; then
-    declare -A wall
+    declare -A wall cpu
+    TIMEFORMAT='%R %U %S'
     for j in 1 2; do
       out="/tmp/bench_results_j$j"
       rm -rf "$out"
-      t0=$(date +%s.%N)
-      "$BUILD_DIR/apps/vpprox_case" --all --quiet -j "$j" -o "$out"
-      t1=$(date +%s.%N)
-      wall[$j]=$(echo "$t1 - $t0" | bc -l)
-      printf "suite (16 runs), -j %d: %.2f s wall\n" "$j" "${wall[$j]}" | tee -a "$RESULTS/bench.txt"
+      t=$( { time "$BUILD_DIR/apps/vpprox_case" --all --quiet -j "$j" -o "$out" > /dev/null; } 2>&1 | tail -1 )
+      read -r r u sy <<< "$t"
+      wall[$j]=$r
+      cpu[$j]=$(echo "$u + $sy" | bc -l)
+      # simulated seconds: sum of t_end_s over the runs of summary.csv
+      sim=$(awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i=="t_end_s") c=i; next} {s+=$c} END{print s+0}' "$out/summary.csv")
+      printf "suite (16 runs), -j %d: %.2f s wall, %.2f s CPU, %.1f s simulated: %.1f simulated s per wall s, %.1f per CPU s\n" \
+        "$j" "${wall[$j]}" "${cpu[$j]}" "$sim" "$(echo "$sim / ${wall[$j]}" | bc -l)" "$(echo "$sim / ${cpu[$j]}" | bc -l)" |
+        tee -a "$RESULTS/bench.txt"
     done
-    printf "suite speedup -j 2 vs -j 1: %.2f\n" "$(echo "${wall[1]} / ${wall[2]}" | bc -l)" | tee -a "$RESULTS/bench.txt"
+    printf "suite speedup -j 2 vs -j 1: %.2f (wall); load average now %s\n" "$(echo "${wall[1]} / ${wall[2]}" | bc -l)" \
+      "$(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$RESULTS/bench.txt"
   else
     echo "suite: apps/vpprox_case is not built yet, skipped" | tee -a "$RESULTS/bench.txt"
   fi
