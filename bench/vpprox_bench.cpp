@@ -286,15 +286,19 @@ public:
       Acc &a = m_acc[r.benchmark_name()];
       a.cpu.push_back(r.GetAdjustedCPUTime() / mult);
       a.real.push_back(r.GetAdjustedRealTime() / mult);
+      const auto c = r.counters.find("simulated_s");
+      if (c != r.counters.end()) a.simulated = c->second.value;
     }
   }
   bool has(const std::string &name) const { return m_acc.count(name) > 0; }
   double seconds(const std::string &name) const { return median(m_acc.at(name).cpu); }
   double realSeconds(const std::string &name) const { return median(m_acc.at(name).real); }
+  double simulated(const std::string &name) const { return m_acc.at(name).simulated; }
 
 private:
   struct Acc {
     std::vector<double> cpu, real;
+    double simulated{0.0};
   };
   static double median(std::vector<double> x)
   {
@@ -368,6 +372,15 @@ void printSimSummary(const RatioReporter &rep)
     std::printf("real-time factor, 10 s closed loop, %s array: %.1f (wall clock), %.1f (CPU)  target >= 50: %s\n",
                 red ? "redundant" : "minimal", 10.0 / rep.realSeconds(name), 10.0 / rep.seconds(name),
                 10.0 / rep.realSeconds(name) >= 50.0 ? "met" : "MISSED");
+  }
+  for (const char *c : {"1", "4"}) {
+    const std::string name = std::string("BM_RunCase/case:") + c + "/iterations:2";
+    if (!rep.has(name)) continue;
+    const double sim = rep.simulated(name);
+    std::printf("real-time factor, runCase (config/paper.yaml, case %s, minimal, classical, %.2f s simulated): "
+                "%.1f (wall clock), %.1f (CPU)  target >= 50: %s\n",
+                c, sim, sim / rep.realSeconds(name), sim / rep.seconds(name),
+                sim / rep.realSeconds(name) >= 50.0 ? "met" : "MISSED");
   }
   for (int it : {10, 30, 50}) {
     const std::string a = "BM_BareBulletStep/" + std::to_string(it), n = "BM_BareBulletStep_NoLimitConstraints/" + std::to_string(it);

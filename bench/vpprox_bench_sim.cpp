@@ -29,6 +29,10 @@
 #include <visp_proximity/sim/vpSimProximitySensors.h>
 
 #include <casestudy/vpCsvLog.h>
+#ifdef VPPROX_BENCH_RUNCASE
+#include <casestudy/vpCaseConfig.h>
+#include <casestudy/vpCaseRunner.h>
+#endif
 
 #include "vpBenchBareBullet.h"
 #include "vpBenchControl.h"
@@ -398,6 +402,29 @@ void BM_ClosedLoop10s(benchmark::State &state)
   }
 }
 BENCHMARK(BM_ClosedLoop10s)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+#ifdef VPPROX_BENCH_RUNCASE
+// The real runner on the paper's configuration (config/paper.yaml, its scene: board at 0.85 m,
+// tilted 30 deg), CSV to /dev/null. Arg: case id; minimal array, classical law.
+// Counter simulated_s: simulated time of the run, for the real-time factor.
+void BM_RunCase(benchmark::State &state)
+{
+  static const vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+  vpRunSpec spec;
+  spec.caseId = static_cast<int>(state.range(0));
+  spec.array = "minimal";
+  spec.law = vpCaseLaw::classical;
+  spec.csvPath = "/dev/null";
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const vpRunResult r = runCase(cfg, spec);
+    simulated = r.tEnd;
+    benchmark::DoNotOptimize(r.finalErrorTrue);
+  }
+  state.counters["simulated_s"] = simulated;
+}
+BENCHMARK(BM_RunCase)->ArgName("case")->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->Iterations(2);
+#endif
 }  // namespace
 
 /*! Precondition of the bare-Bullet ratio: the bare world is the same dynamical system as the
