@@ -211,6 +211,17 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
       stop(vpRunStatus::Singular, "true interaction matrix degenerate at t = " + std::to_string(t) + " s");
       break;
     }
+    // reduce() does not test the rank: the true L is singular when |l| of eq. (21) is below the
+    // library's relative threshold (the true hit points collinear), as the law tests for L^.
+    {
+      double lScale = 0.0;
+      const double lTrue = K::lValue(trueReduced, &lScale);
+      if (!(std::fabs(lTrue) >= K::kMinRelativeL * lScale) || !(lScale > 0.0)) {
+        stop(vpRunStatus::Singular, "true interaction matrix singular (eq. 21: l = " + std::to_string(lTrue) +
+                                        ") at t = " + std::to_string(t) + " s");
+        break;
+      }
+    }
     K::interaction(trueReduced, Ltrue);
     const K::Mat3 M = Ltrue * task.inverse();
     K::gershgorin(M, gersh);
