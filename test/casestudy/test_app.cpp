@@ -1,0 +1,278 @@
+// Tests of the vpprox_case executable (issue 4 point 6, issue 5 point 2, issue 6 point 3): run as
+// a user would, through the shell, on short runs (1-3 s of simulated time). The path of the
+// binary comes from CMake ($<TARGET_FILE:vpprox_case>).
+#include <casestudy/vpCaseConfig.h>
+
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+struct AppRun {
+  int code{-1};
+  std::string out, err;
+};
+
+std::string readBytes(const fs::path &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path tempDir(const std::string &name)
+{
+  const fs::path d = fs::path(VPPROX_BINARY_DIR) / "test-tmp" / ("app-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Runs the executable with \p args (already shell-quoted where needed), stdout/stderr captured in
+// \p dir; returns the exit status.
+AppRun runApp(const std::string &args, const fs::path &dir)
+{
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string("'") + VPPROX_CASE_EXE + "' " + args + " > '" + out.string() + "' 2> '" +
+                          err.string() + "'";
+  const int st = std::system(cmd.c_str());
+  AppRun r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = readBytes(out);
+  r.err = readBytes(err);
+  return r;
+}
+
+std::vector<std::string> split(const std::string &line)
+{
+  std::vector<std::string> f;
+  std::string cur;
+  std::istringstream ss(line);
+  while (std::getline(ss, cur, ',')) f.push_back(cur);
+  if (!line.empty() && line.back() == ',') f.push_back("");
+  return f;
+}
+
+// A CSV as header + rows of strings.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string get(std::size_t r, const std::string &col) const
+  {
+    const auto it = std::find(header.begin(), header.end(), col);
+    EXPECT_NE(it, header.end()) << "no column " << col;
+    return it == header.end() ? "" : rows.at(r).at(static_cast<std::size_t>(it - header.begin()));
+  }
+};
+
+Table readTable(const fs::path &path)
+{
+  Table t;
+  std::ifstream in(path);
+  std::string line;
+  if (std::getline(in, line)) t.header = split(line);
+  while (std::getline(in, line)) t.rows.push_back(split(line));
+  return t;
+}
+
+const std::string kSummaryHeader = "case,array,law,status,final_error_true_m,time_to_converge_s,min_criterion,"
+                                   "min_lambda_min,initial_error_true_m,t_end_s,steps,message";
+
+// Every summary row agrees with its CSV: steps = rows, t_end = last t, all CSV fields numbers.
+void expectSummaryMatchesCsvs(const fs::path &dir)
+{
+  const Table sum = readTable(dir / "summary.csv");
+  for (std::size_t r = 0; r < sum.rows.size(); ++r) {
+    const std::string name = "case" + sum.get(r, "case") + "-" + sum.get(r, "array") + "-" + sum.get(r, "law") + ".csv";
+    SCOPED_TRACE(name);
+    const Table c = readTable(dir / name);
+    ASSERT_EQ(std::to_string(c.rows.size()), sum.get(r, "steps"));
+    if (c.rows.empty()) continue;
+    for (const auto &row : c.rows) {
+      ASSERT_EQ(row.size(), c.header.size());
+      for (const std::string &s : row) {
+        char *end = nullptr;
+        const double x = std::strtod(s.c_str(), &end);
+        ASSERT_TRUE(!s.empty() && end == s.c_str() + s.size() && std::isfinite(x)) << "field '" << s << "'";
+      }
+    }
+    EXPECT_NEAR(std::stod(c.rows.back()[0]), std::stod(sum.get(r, "t_end_s")), 1e-9);
+  }
+}
+
+bool anyFile(const fs::path &dir, const std::string &ext)
+{
+  if (!fs::exists(dir)) return false;
+  for (const auto &e : fs::recursive_directory_iterator(dir))
+    if (e.path().extension() == ext) return true;
+  return false;
+}
+}  // namespace
+
+TEST(CaseApp, HelpExitsZero)
+{
+  const fs::path dir = tempDir("help");
+  const AppRun r = runApp("--help", dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const char *opt : {"--case", "--array", "--law", "--all", "--output", "--set", "--render", "--video", "--jobs"})
+    EXPECT_NE(r.out.find(opt), std::string::npos) << "--help lists " << opt;
+}
+
+TEST(CaseApp, BadOptionsFail)
+{
+  const fs::path dir = tempDir("bad-option");
+  EXPECT_NE(runApp("--no-such-option", dir).code, 0);
+  EXPECT_NE(runApp("--case 1 --array triangle --law new -o '" + (dir / "o").string() + "'", dir).code, 0);
+  EXPECT_NE(runApp("--case 1 --array minimal --law fast -o '" + (dir / "o").string() + "'", dir).code, 0);
+  const AppRun none = runApp("-o '" + (dir / "o").string() + "'", dir);  // no run selected
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("--all"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir / "o")) << "nothing written";
+}
+
+// Issue 4.6 + 6.3: a short headless run with snapshots; the final image differs from the initial
+// one because the robot moved (in 1 s, |e| falls to exp(-0.8) = 45% of e(0): the arm moves by
+// ~0.2 m, tens of pixels at the renderer's scale).
+TEST(CaseApp, ShortRenderedRun)
+{
+  const fs::path dir = tempDir("render"), out = dir / "out";
+  const AppRun r = runApp("--case 1 --array minimal --law classical --set control.duration_s=1 --render -q -o '" +
+                           out.string() + "'",
+                       dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out / "case1-minimal-classical.csv"));
+  ASSERT_TRUE(fs::exists(out / "summary.csv"));
+  EXPECT_EQ(readBytes(out / "summary.csv").substr(0, kSummaryHeader.size()), kSummaryHeader);
+  expectSummaryMatchesCsvs(out);
+  const Table sum = readTable(out / "summary.csv");
+  ASSERT_EQ(sum.rows.size(), 1u);
+  EXPECT_EQ(sum.get(0, "steps"), "101") << "1 s at 100 Hz, t = 0 included";
+
+  const fs::path pi = out / "figures" / "case1-minimal-classical-initial.png";
+  const fs::path pf = out / "figures" / "case1-minimal-classical-final.png";
+  ASSERT_TRUE(fs::exists(pi));
+  ASSERT_TRUE(fs::exists(pf));
+  EXPECT_GT(fs::file_size(pi), 0u);
+  EXPECT_GT(fs::file_size(pf), 0u);
+  const cv::Mat a = cv::imread(pi.string(), cv::IMREAD_COLOR), b = cv::imread(pf.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(a.empty()) << "PNG decodes";
+  ASSERT_FALSE(b.empty()) << "PNG decodes";
+  ASSERT_EQ(a.size(), b.size());
+  // Not a blank image: more than one colour.
+  double mn = 0.0, mx = 0.0;
+  cv::Mat grey;
+  cv::extractChannel(a, grey, 0);
+  cv::minMaxLoc(grey, &mn, &mx);
+  EXPECT_LT(mn, mx);
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  cv::Mat anyDiff;
+  cv::transform(diff, anyDiff, cv::Matx13f(1.f, 1.f, 1.f));
+  EXPECT_GT(cv::countNonZero(anyDiff), 0) << "the robot moved: the final image must differ from the initial one";
+}
+
+// Config errors: exit 2, the key named on stderr, no CSV and no summary written.
+TEST(CaseApp, BadSetExits2AndWritesNothing)
+{
+  const fs::path dir = tempDir("bad-set"), out = dir / "out";
+  const AppRun r = runApp("--case 1 --array minimal --law classical --set control.lambda=-1 -q -o '" + out.string() + "'", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("control.lambda"), std::string::npos) << r.err;
+  EXPECT_FALSE(anyFile(out, ".csv")) << "no CSV, no summary";
+  const AppRun unknown = runApp("--all --set control.lamda=1 -q -o '" + out.string() + "'", dir);
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("control.lamda"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(anyFile(out, ".csv"));
+}
+
+// A configuration that cannot start (the initial rays miss a 35 cm board): exit 2, no CSV left,
+// no summary (no run succeeded).
+TEST(CaseApp, InitialPoseSeesNothingExits2AndWritesNothing)
+{
+  const fs::path dir = tempDir("initial-miss"), out = dir / "out";
+  const AppRun r = runApp("--case 1 --array minimal --law classical --set 'scene.target.size_m=[0.35,0.35]' -q -o '" +
+                           out.string() + "'",
+                       dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("does not see the target"), std::string::npos) << r.err;
+  EXPECT_FALSE(anyFile(out, ".csv"));
+}
+
+// Issue 5.2 through the executable: summary.csv records the named status of each run and agrees
+// with the CSV files. Case III minimal: the new law reaches a joint limit (paper config); the
+// classical one runs the whole 3 s and its status follows the convergence rule on its CSV.
+TEST(CaseApp, SummaryRecordsStopStatuses)
+{
+  const fs::path dir = tempDir("statuses"), out = dir / "out";
+  const AppRun r = runApp("--case 3 --array minimal --all --set control.duration_s=3 -q -j 2 -o '" + out.string() + "'", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  expectSummaryMatchesCsvs(out);
+  const Table sum = readTable(out / "summary.csv");
+  ASSERT_EQ(sum.rows.size(), 2u);
+  std::map<std::string, std::size_t> row;
+  for (std::size_t i = 0; i < sum.rows.size(); ++i) row[sum.get(i, "law")] = i;
+  ASSERT_EQ(row.count("new"), 1u);
+  ASSERT_EQ(row.count("classical"), 1u);
+  EXPECT_EQ(sum.get(row["new"], "status"), "joint-limit") << sum.get(row["new"], "message");
+  EXPECT_NE(sum.get(row["new"], "message").find("joint"), std::string::npos);
+
+  // classical: converged iff max_i |e_true_i| < threshold over the last hold seconds.
+  const vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+  const Table c = readTable(out / "case3-minimal-classical.csv");
+  ASSERT_FALSE(c.rows.empty());
+  const double tEnd = std::stod(c.rows.back()[0]);
+  bool held = true;
+  for (std::size_t k = 0; k < c.rows.size(); ++k) {
+    if (std::stod(c.get(k, "t")) < tEnd - cfg.stop.convergence_hold_s + 1e-9) continue;
+    for (int i = 1; i <= 3; ++i)
+      if (std::fabs(std::stod(c.get(k, "e_true_" + std::to_string(i)))) >= cfg.stop.convergence_threshold_m) held = false;
+  }
+  EXPECT_EQ(sum.get(row["classical"], "status"), held ? "converged" : "not-converged");
+
+  // A second status through the executable: the rays leave the board (swapped estimated sensors,
+  // see test_runner's TargetLostDuringMotion).
+  const fs::path out2 = dir / "out2";
+  const AppRun r2 = runApp("--case 1 --array minimal --law classical --set control.duration_s=3 "
+                        "--set 'cases[id=1].model_errors.minimal.alpha_offset_deg=[40,-40,0]' -q -o '" +
+                            out2.string() + "'",
+                        dir);
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  expectSummaryMatchesCsvs(out2);
+  const Table sum2 = readTable(out2 / "summary.csv");
+  ASSERT_EQ(sum2.rows.size(), 1u);
+  EXPECT_EQ(sum2.get(0, "status"), "target-lost") << sum2.get(0, "message");
+}
+
+// The thread pool does not change the results: --jobs 1 and --jobs 2 give the same bytes.
+TEST(CaseApp, JobsDoNotChangeTheResults)
+{
+  const fs::path dir = tempDir("jobs");
+  const std::string common = "--case 2 --all --set control.duration_s=1 -q ";
+  ASSERT_EQ(runApp(common + "-j 1 -o '" + (dir / "j1").string() + "'", dir).code, 0);
+  ASSERT_EQ(runApp(common + "-j 2 -o '" + (dir / "j2").string() + "'", dir).code, 0);
+  int files = 0;
+  for (const auto &e : fs::directory_iterator(dir / "j1")) {
+    if (e.path().extension() != ".csv") continue;
+    ++files;
+    EXPECT_TRUE(readBytes(e.path()) == readBytes(dir / "j2" / e.path().filename())) << e.path().filename();
+  }
+  EXPECT_EQ(files, 5) << "4 runs + summary";
+}
