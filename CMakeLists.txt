@@ -67,7 +67,8 @@ install(DIRECTORY include/visp_proximity DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/visp_proximity/data)
 install(EXPORT visp_proximityTargets NAMESPACE visp_proximity:: DESTINATION ${VPPROX_CMAKE_DIR})
 configure_package_config_file(cmake/visp_proximityConfig.cmake.in
-  "${PROJECT_BINARY_DIR}/visp_proximityConfig.cmake" INSTALL_DESTINATION ${VPPROX_CMAKE_DIR})
+  "${PROJECT_BINARY_DIR}/visp_proximityConfig.cmake" INSTALL_DESTINATION ${VPPROX_CMAKE_DIR}
+  PATH_VARS CMAKE_INSTALL_DATADIR)
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/visp_proximityConfigVersion.cmake"
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/visp_proximityConfig.cmake"

@@ -5,6 +5,7 @@
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/vpServoProximity.h>
 #include <visp_proximity/sim/vpPandaModel.h>
+#include <visp_proximity/sim/vpRobotPandaSim.h>
 
 int main()
 {
@@ -25,10 +26,18 @@ int main()
   const vpColVector e = task.getError();
   double err = 0.0;
   for (unsigned i = 0; i < 3; ++i) err = std::max(err, std::fabs(edot[i] + 0.8 * e[i]));
+  // The simulator: the installed model file, a Bullet world, 100 physics steps at rest.
   const vpPandaModel panda = vpPandaModel::load(PANDA_MODEL);
+  vpRobotPandaSim robot(panda);
+  robot.setPosition(vpPandaModel::getQNeutral());
+  robot.setVelocity(vpRobot::JOINT_STATE, vpColVector(vpPandaModel::kDof, 0.0));
+  robot.step(100);
+  vpColVector q;
+  robot.getPosition(vpRobot::JOINT_STATE, q);
+  const double drift = (q - vpPandaModel::getQNeutral()).frobeniusNorm();
   std::cout << "v = " << v.t() << "\n|L v + lambda e| = " << err << "\n"
-            << "panda joints: " << panda.getJointCount() << "\n";
-  if (err > 1e-9 || panda.getJointCount() != 7) return 1;
+            << "simulated time " << robot.getTime() << " s, joint drift at rest " << drift << " rad\n";
+  if (err > 1e-9 || q.size() != vpPandaModel::kDof || !(drift < 1e-3)) return 1;
   std::cout << "consumer: ok" << std::endl;
   return 0;
 }
