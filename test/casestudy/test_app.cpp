@@ -38,13 +38,30 @@ std::string readBytes(const fs::path &path)
   return ss.str();
 }
 
-fs::path tempDir(const std::string &name)
+// A fresh directory for one test, under the build directory (unique per process); removed at the
+// end of the test unless it failed (then kept for inspection).
+class TempDir
 {
-  const fs::path d = fs::path(VPPROX_BINARY_DIR) / "test-tmp" / ("app-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+public:
+  explicit TempDir(const std::string &name)
+      : m_path(fs::path(VPPROX_BINARY_DIR) / "test-tmp" / ("app-" + name + "-" + std::to_string(::getpid())))
+  {
+    fs::remove_all(m_path);
+    fs::create_directories(m_path);
+  }
+  ~TempDir()
+  {
+    std::error_code ec;
+    if (!::testing::Test::HasFailure()) fs::remove_all(m_path, ec);
+  }
+  TempDir(const TempDir &) = delete;
+  TempDir &operator=(const TempDir &) = delete;
+  operator const fs::path &() const { return m_path; }
+  fs::path operator/(const fs::path &p) const { return m_path / p; }
+
+private:
+  fs::path m_path;
+};
 
 // Runs the executable with \p args (already shell-quoted where needed), stdout/stderr captured in
 // \p dir; returns the exit status.
@@ -129,7 +146,7 @@ bool anyFile(const fs::path &dir, const std::string &ext)
 
 TEST(CaseApp, HelpExitsZero)
 {
-  const fs::path dir = tempDir("help");
+  const TempDir dir("help");
   const AppRun r = runApp("--help", dir);
   EXPECT_EQ(r.code, 0) << r.err;
   for (const char *opt : {"--case", "--array", "--law", "--all", "--output", "--set", "--render", "--video", "--jobs"})
@@ -138,7 +155,7 @@ TEST(CaseApp, HelpExitsZero)
 
 TEST(CaseApp, BadOptionsFail)
 {
-  const fs::path dir = tempDir("bad-option");
+  const TempDir dir("bad-option");
   EXPECT_NE(runApp("--no-such-option", dir).code, 0);
   EXPECT_NE(runApp("--case 1 --array triangle --law new -o '" + (dir / "o").string() + "'", dir).code, 0);
   EXPECT_NE(runApp("--case 1 --array minimal --law fast -o '" + (dir / "o").string() + "'", dir).code, 0);
@@ -153,7 +170,8 @@ TEST(CaseApp, BadOptionsFail)
 // ~0.2 m, tens of pixels at the renderer's scale).
 TEST(CaseApp, ShortRenderedRun)
 {
-  const fs::path dir = tempDir("render"), out = dir / "out";
+  const TempDir dir("render");
+  const fs::path out = dir / "out";
   const AppRun r = runApp("--case 1 --array minimal --law classical --set control.duration_s=1 --render -q -o '" +
                            out.string() + "'",
                        dir);
@@ -192,7 +210,8 @@ TEST(CaseApp, ShortRenderedRun)
 // Config errors: exit 2, the key named on stderr, no CSV and no summary written.
 TEST(CaseApp, BadSetExits2AndWritesNothing)
 {
-  const fs::path dir = tempDir("bad-set"), out = dir / "out";
+  const TempDir dir("bad-set");
+  const fs::path out = dir / "out";
   const AppRun r = runApp("--case 1 --array minimal --law classical --set control.lambda=-1 -q -o '" + out.string() + "'", dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("control.lambda"), std::string::npos) << r.err;
@@ -207,7 +226,8 @@ TEST(CaseApp, BadSetExits2AndWritesNothing)
 // no summary (no run succeeded).
 TEST(CaseApp, InitialPoseSeesNothingExits2AndWritesNothing)
 {
-  const fs::path dir = tempDir("initial-miss"), out = dir / "out";
+  const TempDir dir("initial-miss");
+  const fs::path out = dir / "out";
   const AppRun r = runApp("--case 1 --array minimal --law classical --set 'scene.target.size_m=[0.35,0.35]' -q -o '" +
                            out.string() + "'",
                        dir);
@@ -221,7 +241,8 @@ TEST(CaseApp, InitialPoseSeesNothingExits2AndWritesNothing)
 // classical one runs the whole 3 s and its status follows the convergence rule on its CSV.
 TEST(CaseApp, SummaryRecordsStopStatuses)
 {
-  const fs::path dir = tempDir("statuses"), out = dir / "out";
+  const TempDir dir("statuses");
+  const fs::path out = dir / "out";
   const AppRun r = runApp("--case 3 --array minimal --all --set control.duration_s=3 -q -j 2 -o '" + out.string() + "'", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   expectSummaryMatchesCsvs(out);
@@ -264,7 +285,7 @@ TEST(CaseApp, SummaryRecordsStopStatuses)
 // The thread pool does not change the results: --jobs 1 and --jobs 2 give the same bytes.
 TEST(CaseApp, JobsDoNotChangeTheResults)
 {
-  const fs::path dir = tempDir("jobs");
+  const TempDir dir("jobs");
   const std::string common = "--case 2 --all --set control.duration_s=1 -q ";
   ASSERT_EQ(runApp(common + "-j 1 -o '" + (dir / "j1").string() + "'", dir).code, 0);
   ASSERT_EQ(runApp(common + "-j 2 -o '" + (dir / "j2").string() + "'", dir).code, 0);

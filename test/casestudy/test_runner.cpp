@@ -99,14 +99,30 @@ std::size_t countLines(const std::string &path)
   return static_cast<std::size_t>(std::count(b.begin(), b.end(), '\n'));
 }
 
-// A fresh directory for one test, under the build directory.
-fs::path tempDir(const std::string &name)
+// A fresh directory for one test, under the build directory (unique per process); removed at the
+// end of the test unless it failed (then kept for inspection).
+class TempDir
 {
-  const fs::path d = fs::path(VPPROX_BINARY_DIR) / "test-tmp" / ("runner-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+public:
+  explicit TempDir(const std::string &name)
+      : m_path(fs::path(VPPROX_BINARY_DIR) / "test-tmp" / ("runner-" + name + "-" + std::to_string(::getpid())))
+  {
+    fs::remove_all(m_path);
+    fs::create_directories(m_path);
+  }
+  ~TempDir()
+  {
+    std::error_code ec;
+    if (!::testing::Test::HasFailure()) fs::remove_all(m_path, ec);
+  }
+  TempDir(const TempDir &) = delete;
+  TempDir &operator=(const TempDir &) = delete;
+  operator const fs::path &() const { return m_path; }
+  fs::path operator/(const fs::path &p) const { return m_path / p; }
+
+private:
+  fs::path m_path;
+};
 
 vpCaseConfig paper(const std::vector<std::string> &sets = {})
 {
@@ -200,7 +216,7 @@ TEST(CaseRunnerCsv, HeaderIsTheReadmeContract)
 // in the x-y plane of F_E), e - e_true = C (delta - delta_true) and |delta - delta_true| <= a.
 TEST(CaseRunnerCsv, RowsObeyTheContract)
 {
-  const fs::path dir = tempDir("schema");
+  const TempDir dir("schema");
   const vpCaseConfig cfg = paper({"control.duration_s=1"});
   struct Run {
     int caseId;
@@ -248,7 +264,7 @@ TEST(CaseRunnerCsv, RowsObeyTheContract)
 
 TEST(CaseRunnerCsv, SummaryColumnsAndRows)
 {
-  const fs::path dir = tempDir("summary");
+  const TempDir dir("summary");
   const vpCaseConfig cfg = paper({"control.duration_s=1"});
   std::vector<vpRunResult> results;
   results.push_back(runCase(cfg, spec(1, "minimal", vpCaseLaw::classical, dir / "a.csv")));
@@ -288,7 +304,7 @@ TEST(CaseRunnerCsv, SummaryColumnsAndRows)
 
 TEST(CaseRunnerDeterminism, SameSeedSameBytesOtherSeedOtherBytes)
 {
-  const fs::path dir = tempDir("determinism");
+  const TempDir dir("determinism");
   const vpCaseConfig cfg = paper({"control.duration_s=1"});
   const vpRunResult r1 = runCase(cfg, spec(2, "redundant", vpCaseLaw::newLaw, dir / "run1.csv"));
   const vpRunResult r2 = runCase(cfg, spec(2, "redundant", vpCaseLaw::newLaw, dir / "run2.csv"));
@@ -363,7 +379,7 @@ double exponentialExcess(const Csv &c, const vpCaseConfig &cfg, int N, double *w
 
 TEST(CaseRunnerCaseI, TrueErrorDecaysExponentially)
 {
-  const fs::path dir = tempDir("case1");
+  const TempDir dir("case1");
   // 3 s: the error falls to exp(-2.4) = 9% of e(0), 60-150 mm, far above the 5 mm noise.
   const vpCaseConfig cfg = paper({"control.duration_s=3"});
   for (const char *array : {"minimal", "redundant"})
@@ -385,7 +401,7 @@ TEST(CaseRunnerCaseI, TrueErrorDecaysExponentially)
 // The same check fails where the model is wrong (case III, M != I): the test can tell.
 TEST(CaseRunnerCaseI, ExponentialCheckRejectsCaseIII)
 {
-  const fs::path dir = tempDir("case1-control");
+  const TempDir dir("case1-control");
   const vpCaseConfig cfg = paper({"control.duration_s=2"});
   const fs::path csv = dir / "case3.csv";
   runCase(cfg, spec(3, "minimal", vpCaseLaw::classical, csv));
@@ -421,7 +437,7 @@ double maxTrueErrorDifference(const Csv &a, const Csv &b, std::size_t *rows)
    Compared over the common time span (case III minimal/new stops at a joint limit). */
 TEST(CaseRunnerCaseIII, BothLawsGiveTheSameTrueError)
 {
-  const fs::path dir = tempDir("case3");
+  const TempDir dir("case3");
   const vpCaseConfig cfg = paper({"control.duration_s=3"});
   const double a = cfg.sensors.noise_amplitude_m;
   for (const char *array : {"minimal", "redundant"}) {
@@ -455,7 +471,7 @@ TEST(CaseRunnerCaseIII, BothLawsGiveTheSameTrueError)
 // the initial 10 deg rotation about z_E grows instead of shrinking and a ray sweeps off the board.
 TEST(CaseRunnerStop, TargetLostDuringMotion)
 {
-  const fs::path dir = tempDir("target-lost");
+  const TempDir dir("target-lost");
   const vpCaseConfig cfg = paper({"control.duration_s=3", "cases[id=1].model_errors.minimal.alpha_offset_deg=[40,-40,0]"});
   const fs::path csv = dir / "run.csv";
   const vpRunResult res = runCase(cfg, spec(1, "minimal", vpCaseLaw::classical, csv));
@@ -465,16 +481,17 @@ TEST(CaseRunnerStop, TargetLostDuringMotion)
   EXPECT_GT(res.steps, 10) << "the target was seen at the start, lost during the motion";
   const Csv c = readCsv(csv.string());
   expectCsvMatchesResult(c, res, cfg);
-  // The rotation about z_E grew: |tu| at the end larger than at the start (the robot turned away).
-  const auto tuNorm = [&](std::size_t r) { return norm3(c.at(r, "tu_x"), c.at(r, "tu_y"), c.at(r, "tu_z")); };
+  // The misalignment about z_E grew: the angle of the plane normal from y_E in the x-y plane of
+  // F_E (10 deg at the start) is larger at the end, the robot turned away.
+  const auto angleZ = [&](std::size_t r) { return std::fabs(std::atan2(c.at(r, "n_x"), c.at(r, "n_y"))); };
   ASSERT_GE(c.rows.size(), 2u);
-  EXPECT_NE(tuNorm(0), tuNorm(c.rows.size() - 1));
+  EXPECT_GT(angleZ(c.rows.size() - 1), angleZ(0)) << "start " << angleZ(0) << " rad";
 }
 
 // A board too small for the initial rays: the run cannot start, vpConfigError, no file written.
 TEST(CaseRunnerStop, InitialPoseSeesNothingThrowsAndWritesNothing)
 {
-  const fs::path dir = tempDir("initial-miss");
+  const TempDir dir("initial-miss");
   const vpCaseConfig cfg = paper({"scene.target.size_m=[0.35,0.35]"});
   vpRunSpec s = spec(1, "minimal", vpCaseLaw::classical, dir / "run.csv");
   s.snapshotPrefix = (dir / "snap").string();
@@ -496,11 +513,11 @@ TEST(CaseRunnerStop, InitialPoseSeesNothingThrowsAndWritesNothing)
    and the law refuses to invert: status singular at t = 0, an empty but well-formed CSV.
    (The model errors of the configuration alone cannot make l exactly 0 with a non-degenerate true
    array: co-locating two estimated sensors gives l proportional to the noisy reading difference;
-   such a run commands huge rotations and ends target-lost, see TargetLostDuringMotion's sibling
-   below.) */
+   such a run commands huge rotations and ends target-lost, see
+   CoLocatedEstimatedSensorsLoseTheTarget.) */
 TEST(CaseRunnerStop, SingularEstimatedInteractionMatrix)
 {
-  const fs::path dir = tempDir("singular-l");
+  const TempDir dir("singular-l");
   const vpCaseConfig cfg = paper({"control.duration_s=1", "arrays.minimal.sensors.2.d=0.055", "sensors.noise_amplitude_m=0"});
   const fs::path csv = dir / "run.csv";
   const vpRunResult res = runCase(cfg, spec(1, "minimal", vpCaseLaw::newLaw, csv));
@@ -519,7 +536,7 @@ TEST(CaseRunnerStop, SingularEstimatedInteractionMatrix)
    L L^-^ (eq. (28)-(29)) is singular. The runner must stop with status singular. */
 TEST(CaseRunnerStop, SingularTrueInteractionMatrix)
 {
-  const fs::path dir = tempDir("singular-true");
+  const TempDir dir("singular-true");
   const vpCaseConfig cfg = paper({"control.duration_s=1", "arrays.minimal.sensors.2.d=0.055", "sensors.noise_amplitude_m=0"});
   const fs::path csv = dir / "run.csv";
   const vpRunResult res = runCase(cfg, spec(3, "minimal", vpCaseLaw::classical, csv));
@@ -534,7 +551,7 @@ TEST(CaseRunnerStop, SingularTrueInteractionMatrix)
 // the robot saturates, and a ray leaves the board. What physically happens is target-lost.
 TEST(CaseRunnerStop, CoLocatedEstimatedSensorsLoseTheTarget)
 {
-  const fs::path dir = tempDir("colocated");
+  const TempDir dir("colocated");
   const vpCaseConfig cfg = paper({"control.duration_s=3", "cases[id=1].model_errors.minimal.alpha_offset_deg=[20,-20,0]"});
   const fs::path csv = dir / "run.csv";
   const vpRunResult res = runCase(cfg, spec(1, "minimal", vpCaseLaw::classical, csv));
@@ -543,9 +560,10 @@ TEST(CaseRunnerStop, CoLocatedEstimatedSensorsLoseTheTarget)
   expectCsvMatchesResult(c, res, cfg);
   double wMax = 0.0;
   for (std::size_t r = 0; r < c.rows.size(); ++r) wMax = std::max(wMax, std::fabs(c.at(r, "w_z")));
-  // lambda |e| / |l|-scaled lever: with l ~ noise, |w| >> the lambda |e| / r ~ 0.8 * 0.7 / 0.07 = 8 rad/s
-  // a well-conditioned model would command.
-  EXPECT_GT(wMax, 8.0);
+  // A well-conditioned model commands at most ~lambda |e(0)| / r = 0.8 * 0.7 m / 0.07 m = 8 rad/s
+  // (the task error turned into a rotation over the smallest lever arm, the ring radius); with
+  // l of the order of the reading noise the command is far beyond.
+  EXPECT_GT(wMax, cfg.control.lambda * res.initialErrorTrue / cfg.array("minimal").sensors[0].r);
 }
 
 namespace
@@ -566,7 +584,7 @@ std::vector<double> yamlVector(const YAML::Node &n)
    so at the last row d <= |qdot| T + qdot_max^2 / (2 qddot_max) (Panda data, data/panda.yaml). */
 TEST(CaseRunnerStop, JointLimitCaseIIIMinimalNew)
 {
-  const fs::path dir = tempDir("joint-limit");
+  const TempDir dir("joint-limit");
   const vpCaseConfig cfg = paper({"control.duration_s=3"});
   const fs::path csv = dir / "run.csv";
   const vpRunResult res = runCase(cfg, spec(3, "minimal", vpCaseLaw::newLaw, csv));
@@ -611,7 +629,7 @@ TEST(CaseRunnerStop, JointLimitCaseIIIMinimalNew)
    the smallest singular value of fJe falls below the simulator's threshold (0.05). */
 TEST(CaseRunnerStop, RobotSingularity)
 {
-  const fs::path dir = tempDir("robot-singular");
+  const TempDir dir("robot-singular");
   const vpCaseConfig cfg = paper({"control.duration_s=3", "scene.target.position_m=[0.6,0,0.0]"});
   const fs::path csv = dir / "run.csv";
   const vpRunResult res = runCase(cfg, spec(1, "minimal", vpCaseLaw::classical, csv));
@@ -634,7 +652,7 @@ TEST(CaseRunnerStop, RobotSingularity)
    motion and the law reports target-lost (measured, see the report). */
 TEST(CaseRunnerStop, DivergedSwappedModel)
 {
-  const fs::path dir = tempDir("diverged");
+  const TempDir dir("diverged");
   const vpCaseConfig cfg = paper({"control.duration_s=5", "cases[id=1].model_errors.minimal.alpha_offset_deg=[40,-40,0]",
                                   "sensors.max_range_m=5", "scene.target.size_m=[5,5]"});
   const fs::path csv = dir / "run.csv";
@@ -656,7 +674,7 @@ TEST(CaseRunnerStop, DivergedSwappedModel)
    never meets the rule. */
 TEST(CaseRunnerStop, DivergenceRuleWithGrowingOffset)
 {
-  const fs::path dir = tempDir("divergence-rule");
+  const TempDir dir("divergence-rule");
   const vpCaseConfig cfg = paper({"control.duration_s=4", "stop.divergence_factor=1.05", "scene.target.size_m=[2,2]"});
   vpRunSpec s = spec(1, "minimal", vpCaseLaw::classical, dir / "run.csv");
   const double k = 0.3;
@@ -684,7 +702,7 @@ TEST(CaseRunnerStop, DivergenceRuleWithGrowingOffset)
    in the file (each row flushed when written). */
 TEST(CaseRunnerStop, NonFiniteReadingKeepsTheRowsBefore)
 {
-  const fs::path dir = tempDir("non-finite");
+  const TempDir dir("non-finite");
   const vpCaseConfig cfg = paper({"control.duration_s=1"});
   vpRunSpec s = spec(2, "redundant", vpCaseLaw::classical, dir / "run.csv");
   const double tNaN = 0.5;
