@@ -36,6 +36,7 @@ const char *toString(vpRunStatus s)
   case vpRunStatus::JointLimit: return "joint-limit";
   case vpRunStatus::Singular: return "singular";
   case vpRunStatus::NonFinite: return "non-finite";
+  case vpRunStatus::Collision: return "collision";
   }
   return "unknown";
 }
@@ -61,6 +62,36 @@ bool allFinite(const double *x, int n)
   return true;
 }
 }  // namespace
+
+// First capsule of the snapshot that touches the board (plane z = 0 of F_T, |x| <= w/2, |y| <= h/2),
+// or -1. A segment is closest to a plane at an end point or where it crosses it; the board's edges
+// are widened by the radius (conservative by at most a radius at the corners).
+int vpCapsuleTouchingBoard(const vpSceneSnapshot &snap, const vpHomogeneousMatrix &tMf, double w, double h)
+{
+  for (std::size_t c = 0; c < snap.capsules.size(); ++c) {
+    const vpSnapshotCapsule &cap = snap.capsules[c];
+    double a[3], b[3];
+    for (int r = 0; r < 3; ++r) {
+      a[r] = tMf[r][3];
+      b[r] = tMf[r][3];
+      for (int k = 0; k < 3; ++k) {
+        a[r] += tMf[r][k] * cap.p0[k];
+        b[r] += tMf[r][k] * cap.p1[k];
+      }
+    }
+    auto inside = [&](const double *p, double margin) {
+      return std::fabs(p[0]) <= 0.5 * w + margin && std::fabs(p[1]) <= 0.5 * h + margin;
+    };
+    if ((std::fabs(a[2]) < cap.radius && inside(a, cap.radius)) || (std::fabs(b[2]) < cap.radius && inside(b, cap.radius)))
+      return static_cast<int>(c);
+    if ((a[2] > 0) != (b[2] > 0)) {  // crosses the plane
+      const double s = a[2] / (a[2] - b[2]);
+      const double p[3] = {a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), 0.0};
+      if (inside(p, cap.radius)) return static_cast<int>(c);
+    }
+  }
+  return -1;
+}
 
 vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
 {
@@ -113,7 +144,8 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
   if (!spec.csvPath.empty()) log.open(spec.csvPath, vpCsvLog::runColumns(static_cast<int>(N)));
   vpSceneRenderer renderer;
   std::unique_ptr<vpSceneVideoWriter> video;
-  vpSceneSnapshot snap;
+  vpSceneSnapshot snap, collisionSnap;
+  const vpHomogeneousMatrix tMf = scene.fMt().inverse();
   auto snapshot = [&] {
     robot.fillSnapshot(snap);  // arm, target, F_E (clears the rays)
     sensors.fillSnapshot(snap);  // the rays of the last scan
@@ -266,7 +298,15 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
       video->add(snap);
     }
 
-    // 6. Divergence rule, then the convergence rule when the run may end early.
+    // 6. Collision of the arm with the board (the simulated contact dynamics are off by default:
+    //    touching the target is a fault of the run, not part of the task).
+    robot.fillSnapshot(collisionSnap);
+    if (const int c = vpCapsuleTouchingBoard(collisionSnap, tMf, scene.targetWidth(), scene.targetHeight()); c >= 0) {
+      stop(vpRunStatus::Collision, "capsule of link " + std::to_string(collisionSnap.capsules[c].link) +
+                                       " touches the target board at t = " + std::to_string(t) + " s");
+      break;
+    }
+    // 7. Divergence rule, then the convergence rule when the run may end early.
     if (res.finalErrorTrue > cfg.stop.divergence_factor * std::max(res.initialErrorTrue, 1e-3)) {
       stop(vpRunStatus::Diverged, "noise-free |e| = " + std::to_string(res.finalErrorTrue) + " m > " +
                                       std::to_string(cfg.stop.divergence_factor) + " |e(0)| at t = " +
@@ -276,7 +316,7 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
     if (cfg.stop.end_on_convergence && t - lastAbove >= cfg.stop.convergence_hold_s + 1e-9) break;
     if (k == nControl - 1) break;  // the last row is logged; no command after it
 
-    // 7. Send the velocity of F_E in F_E and run the physics for one control period.
+    // 8. Send the velocity of F_E in F_E and run the physics for one control period.
     robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);
     for (int s = 0; s < physicsPerControl && !stopped; ++s) {
       robot.step();

@@ -1,6 +1,7 @@
 // The physical set-up of the case study (Section IV): see vpCaseScene.h.
 #include <casestudy/vpCaseScene.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -89,6 +90,8 @@ vpCaseScene::vpCaseScene(const vpCaseConfig &cfg)
   m_robotParams.solverIterations = cfg.robot.solver_iterations;
 
   m_sensorParams.maxRange = cfg.sensors.max_range_m;
+  // The cast ray must reach beyond the range to tell "out of range" from "no hit".
+  m_sensorParams.searchLength = std::max(m_sensorParams.searchLength, 2.0 * cfg.sensors.max_range_m);
   m_sensorParams.noiseAmplitude = cfg.sensors.noise_amplitude_m;
   m_sensorParams.seed = cfg.sensors.seed;
   m_sensorParams.samplingPeriod = cfg.sensors.sampling_period_s;

@@ -1,5 +1,6 @@
 #include <casestudy/vpCsvLog.h>
 
+#include <charconv>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -28,9 +29,13 @@ void vpCsvLog::open(const std::string &path, const std::vector<std::string> &col
 
 void vpCsvLog::add(double x)
 {
+  // Shortest representation that reads back to the same double (std::to_chars): exact, locale-free,
+  // deterministic, and several times cheaper than printf("%.17g").
   char buf[40];
-  const int n = std::snprintf(buf, sizeof(buf), m_inRow ? ",%.17g" : "%.17g", x);
-  m_line.append(buf, static_cast<std::size_t>(n));
+  char *p = buf;
+  if (m_inRow) *p++ = ',';
+  const std::to_chars_result r = std::to_chars(p, buf + sizeof(buf), x);
+  m_line.append(buf, static_cast<std::size_t>(r.ptr - buf));
   ++m_inRow;
 }
 

@@ -82,7 +82,7 @@ vpProximityArray::vpProximityArray(const std::vector<vpRingExtrinsics> &extrinsi
     const vpRingExtrinsics &x = extrinsics[i];
     if (!std::isfinite(x.r) || !std::isfinite(x.d) || !std::isfinite(x.alpha) || x.r < 0.0) {
       std::ostringstream os;
-      os << "vpProximityArray: sensor " << i << " extrinsics (r, d, alpha) = (" << x.r << ", " << x.d << ", "
+      os << "vpProximityArray: sensor " << i + 1 << " (numbered from 1) extrinsics (r, d, alpha) = (" << x.r << ", " << x.d << ", "
          << x.alpha << "), must be finite with r >= 0 (m, m, rad)";
       throw vpProximityException(vpProximityException::badParameter, os.str());
     }
@@ -165,7 +165,7 @@ vpColVector vpProximityArray::measure(const vpPlane &ePlane) const
     const std::optional<double> d = getSensor(i).measure(ePlane);
     if (!d) {
       std::ostringstream os;
-      os << "vpProximityArray::measure: the ray of sensor " << i << " does not hit the plane (A,B,C,D) = ("
+      os << "vpProximityArray::measure: the ray of sensor " << i + 1 << " (numbered from 1) does not hit the plane (A,B,C,D) = ("
          << ePlane.getA() << ", " << ePlane.getB() << ", " << ePlane.getC() << ", " << ePlane.getD() << ")";
       throw vpProximityException(vpProximityException::noIntersection, os.str());
     }

@@ -32,7 +32,7 @@ void throwIfError(vpProximityKernel::Status st, const char *where, const vpProxi
   case Status::SensorNotFacing: {
     code = vpProximityException::sensorNotFacing;
     const double c = (bad >= 0 && bad < g.n) ? n_T.dot(g.axes.col(bad)) : std::nan("");
-    os << "sensor " << bad << ": n_T . n_S = " << c << ", must be < -" << vpProximityKernel::kMinFacing
+    os << "sensor " << bad + 1 << " (numbered from 1): n_T . n_S = " << c << ", must be < -" << vpProximityKernel::kMinFacing
        << " (sensor axis parallel to or facing away from the plane)";
     break;
   }

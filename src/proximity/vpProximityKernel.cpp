@@ -37,8 +37,11 @@ Status checkNormal(const Vec3 &n_T)
 {
   if (!n_T.allFinite())
     return Status::InvalidNormal;
-  const double norm = n_T.norm();
-  if (!(std::fabs(norm - 1.0) <= kNormalUnitTolerance))
+  // | |n| - 1 | <= tol  <=>  (1 - tol)^2 <= |n|^2 <= (1 + tol)^2 (no square root on the hot path)
+  const double n2 = n_T.squaredNorm();
+  constexpr double lo = (1.0 - kNormalUnitTolerance) * (1.0 - kNormalUnitTolerance);
+  constexpr double hi = (1.0 + kNormalUnitTolerance) * (1.0 + kNormalUnitTolerance);
+  if (!(n2 >= lo && n2 <= hi))
     return Status::InvalidNormal;
   return Status::Ok;
 }
@@ -108,13 +111,26 @@ double lValue(const Reduced &r, double *l_scale)
 
 Status generalizedInverse(const Reduced &r, Mat63 &Lminus, double *l_out)
 {
-  double scale = 0.0;
-  const double l = lValue(r, &scale);
+  // eq. (20): l = sum_i n_T . (beta_{i-} m_i x m_{i+}). The singularity test |l| >= kMinRelativeL *
+  // l_scale needs three Euclidean norms; |m|_2 <= |m|_1 gives an upper bound of l_scale without
+  // square roots, and passing the test against the bound implies passing it against l_scale: the
+  // exact scale is computed only when the cheap test does not settle it. Same decision as before.
+  double l = 0.0, upper = 0.0;
+  const Eigen::RowVector3d l1 = r.m_beta.cwiseAbs().colwise().sum();
+  for (int i = 0; i < 3; ++i) {
+    const int ip = next(i), im = prev(i);
+    l += r.beta(im) * r.n_T.dot(r.m_beta.col(i).cross(r.m_beta.col(ip)));
+    upper += std::fabs(r.beta(im)) * l1(i) * l1(ip);
+  }
   if (l_out)
     *l_out = l;
-  if (!std::isfinite(l) || !(std::fabs(l) >= kMinRelativeL * scale) || !(scale > 0.0)) {
-    Lminus.setZero();
-    return Status::Singular;
+  if (!(std::isfinite(l) && std::fabs(l) >= kMinRelativeL * upper && upper > 0.0)) {
+    double scale = 0.0;
+    lValue(r, &scale);
+    if (!std::isfinite(l) || !(std::fabs(l) >= kMinRelativeL * scale) || !(scale > 0.0)) {
+      Lminus.setZero();
+      return Status::Singular;
+    }
   }
   const double inv_l = 1.0 / l;
   // eq. (20): column j = (1/l) [m_{j+} x m_{j-} ; beta_{j+} m_{j-} - beta_{j-} m_{j+}]

@@ -16,6 +16,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
 
 #include <visp3/core/vpPoseVector.h>
 
@@ -106,7 +108,9 @@ struct vpRobotPandaSim::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMLCPSolverInterface> mlcpSolver;  // used by solver (MLCP only): outlives it
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;  // used by world: outlives it
+  btMultiBodyMLCPConstraintSolver *mlcp{nullptr};       // solver.get() when MLCP, else null
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -132,7 +136,11 @@ struct vpRobotPandaSim::Impl {
   double lastScale{1.0};
   Vec7 lastTargets{Vec7::Zero()};
   std::optional<int> limitReached;
-  std::optional<double> sigmaMin;
+  // sigma_min(fJe) of the last Cartesian conversion: lastA = fJe fJe^T is kept, sigma_min is
+  // computed from it on demand when the step did not need it (mutable cache).
+  bool converted{false};
+  Mat6 lastA{Mat6::Zero()};
+  mutable std::optional<double> sigmaMin;
   bool nearSingular{false};
   unsigned long long steps{0};
 
@@ -195,7 +203,14 @@ void vpRobotPandaSim::Impl::build()
   config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
-  solver = std::make_unique<btMultiBodyConstraintSolver>();
+  if (params.solver == vpSimSolver::MLCP_Dantzig) {
+    mlcpSolver = std::make_unique<btDantzigSolver>();
+    auto s = std::make_unique<btMultiBodyMLCPConstraintSolver>(mlcpSolver.get());
+    mlcp = s.get();
+    solver = std::move(s);
+  } else {
+    solver = std::make_unique<btMultiBodyConstraintSolver>();
+  }
   world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get());
   world->setGravity(btVector3(0, 0, -params.gravity));
   world->getSolverInfo().m_numIterations = params.solverIterations;
@@ -304,19 +319,38 @@ void vpRobotPandaSim::Impl::computeTargets(const double *q, Vec7 &targets)
       fv.head<3>() = fRe * twistCommand.head<3>();
       fv.tail<3>() = fRe * twistCommand.tail<3>();
     }
-    const Mat6 A = J * J.transpose();
-    const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);
-    const double smin = std::sqrt(std::max(0.0, lmin));
-    sigmaMin = smin;
-    double lambda2 = 0.0;
-    nearSingular = smin < params.singularValueThreshold;
-    if (nearSingular) {
-      const double r = smin / params.singularValueThreshold;
-      lambda2 = (1.0 - r * r) * params.maxDamping * params.maxDamping;
+    Mat6 A;
+    A.noalias() = J * J.transpose();
+    lastA = A;
+    converted = true;
+    sigmaMin.reset();
+    // sigma_min^2 = lambda_min(fJe fJe^T). The damping rule needs it only when sigma_min <
+    // threshold. If A - (1 + 1e-6) threshold^2 I (minus a rounding allowance) has a Cholesky
+    // factorization, it is positive definite, so lambda_min(A) > threshold^2 beyond any rounding
+    // of the eigen-solve (~1e-16 ||A||): no damping, exactly as the rule below gives, without
+    // the 6x6 eigen-solve (its cost, 1.3 us, was most of the conversion's). Otherwise the
+    // eigen-solve decides, as before.
+    const double t2 = params.singularValueThreshold * params.singularValueThreshold;
+    Mat6 B = A;
+    B.diagonal().array() -= (1.0 + 1e-6) * t2 + 1e-13 * A.trace();
+    const Eigen::LLT<Mat6> clearOfSingularity(B);
+    if (clearOfSingularity.info() == Eigen::Success) {
+      nearSingular = false;
+      targets.noalias() = J.transpose() * A.ldlt().solve(fv);
+    } else {
+      const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);
+      const double smin = std::sqrt(std::max(0.0, lmin));
+      sigmaMin = smin;
+      double lambda2 = 0.0;
+      nearSingular = smin < params.singularValueThreshold;
+      if (nearSingular) {
+        const double r = smin / params.singularValueThreshold;
+        lambda2 = (1.0 - r * r) * params.maxDamping * params.maxDamping;
+      }
+      Mat6 Ad = A;
+      Ad.diagonal().array() += lambda2;
+      targets.noalias() = J.transpose() * Ad.ldlt().solve(fv);
     }
-    Mat6 Ad = A;
-    Ad.diagonal().array() += lambda2;
-    targets = J.transpose() * Ad.ldlt().solve(fv);
   }
   // Joint velocity limits: scale the whole vector.
   double s = 1.0;
@@ -354,6 +388,10 @@ vpRobotPandaSim::vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSi
   if (params.solverIterations < 1 || params.solverIterations > 10000)
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::solverIterations = " +
                                                            std::to_string(params.solverIterations) + ", allowed [1, 10000]");
+  if (params.solver != vpSimSolver::MLCP_Dantzig && params.solver != vpSimSolver::PGS)
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::solver = " +
+                                                           std::to_string(static_cast<int>(params.solver)) +
+                                                           ", allowed MLCP_Dantzig (0) or PGS (1)");
   if (!(std::isfinite(params.solverResidualThreshold) && params.solverResidualThreshold >= 0.0))
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::solverResidualThreshold = " +
                                                            num(params.solverResidualThreshold) + ", must be finite and >= 0");
@@ -544,7 +582,22 @@ vpColVector vpRobotPandaSim::getMotorTorques() const
 }
 
 std::optional<int> vpRobotPandaSim::jointLimitReached() const { return m_impl->limitReached; }
-std::optional<double> vpRobotPandaSim::getSmallestSingularValue() const { return m_impl->sigmaMin; }
+unsigned long long vpRobotPandaSim::getSolverFallbackCount() const
+{
+  return m_impl->mlcp ? static_cast<unsigned long long>(m_impl->mlcp->getNumFallbacks()) : 0ULL;
+}
+
+std::optional<double> vpRobotPandaSim::getSmallestSingularValue() const
+{
+  const Impl &I = *m_impl;
+  if (!I.converted)
+    return std::nullopt;
+  if (!I.sigmaMin) {
+    const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(I.lastA, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    I.sigmaMin = std::sqrt(std::max(0.0, lmin));
+  }
+  return I.sigmaMin;
+}
 bool vpRobotPandaSim::isNearSingularity() const { return m_impl->nearSingular; }
 
 std::vector<vpHomogeneousMatrix> vpRobotPandaSim::getBulletLinkPoses() const

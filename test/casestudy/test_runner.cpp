@@ -10,6 +10,11 @@
 #include <casestudy/vpCaseRunner.h>
 #include <casestudy/vpCsvLog.h>
 
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpRxyzVector.h>
+#include <visp3/core/vpTranslationVector.h>
+#include <visp_proximity/sim/vpSceneSnapshot.h>
+
 #include <gtest/gtest.h>
 
 #include <yaml-cpp/yaml.h>
@@ -641,6 +646,49 @@ TEST(CaseRunnerStop, RobotSingularity)
   EXPECT_LT(res.tEnd, cfg.control.duration_s);
   const Csv c = readCsv(csv.string());
   expectCsvMatchesResult(c, res, cfg);
+}
+
+/* Collision, the geometric check itself: capsules against a 0.8 m x 0.6 m board in z = 0 of F_T. */
+TEST(CaseRunnerStop, CapsuleBoardContactGeometry)
+{
+  const vpHomogeneousMatrix fMt(vpTranslationVector(0.6, 0.0, 0.25), vpRotationMatrix(vpRxyzVector(0.0, -0.5, 0.0)));
+  const vpHomogeneousMatrix tMf = fMt.inverse();
+  auto capsuleInT = [&](const std::array<double, 3> &a, const std::array<double, 3> &b, double r) {
+    vpSceneSnapshot snap;
+    vpSnapshotCapsule c;
+    const vpColVector fa = fMt * vpColVector({a[0], a[1], a[2], 1.0}), fb = fMt * vpColVector({b[0], b[1], b[2], 1.0});
+    c.p0 = {fa[0], fa[1], fa[2]};
+    c.p1 = {fb[0], fb[1], fb[2]};
+    c.radius = r;
+    snap.capsules.push_back(c);
+    return vpCapsuleTouchingBoard(snap, tMf, 0.8, 0.6);
+  };
+  EXPECT_EQ(capsuleInT({0.1, 0.1, 0.05}, {0.2, 0.1, 0.30}, 0.06), 0);    // end point 5 cm above, radius 6 cm
+  EXPECT_EQ(capsuleInT({0.1, 0.1, 0.07}, {0.2, 0.1, 0.30}, 0.06), -1);   // 7 cm above: clear
+  EXPECT_EQ(capsuleInT({0.0, 0.0, -0.2}, {0.0, 0.0, 0.2}, 0.01), 0);     // crosses the board
+  EXPECT_EQ(capsuleInT({0.6, 0.0, -0.2}, {0.6, 0.0, 0.2}, 0.01), -1);    // crosses the plane beside the board
+  EXPECT_EQ(capsuleInT({0.405, 0.0, -0.2}, {0.405, 0.0, 0.2}, 0.01), 0); // within a radius of the edge
+  EXPECT_EQ(capsuleInT({0.1, 0.1, -0.05}, {0.2, 0.1, -0.30}, 0.06), 0);  // behind the board, also a contact
+}
+
+/* Collision in a run: the initial pose 9 cm from the board and turned 60 deg about x_E puts the
+   array's body (5 cm radius, 11 cm long along z_E: link 8 of the snapshot) into the board; the run
+   stops at its first step with the named status, its row written. The contact dynamics are off in
+   the case study: the check is geometric. */
+TEST(CaseRunnerStop, CollisionWithTheBoard)
+{
+  const TempDir dir("collision");
+  const vpCaseConfig cfg = paper({"control.duration_s=2", "initial.distance_m=0.09", "initial.rx_deg=60"});
+  const fs::path csv = dir / "run.csv";
+  const vpRunResult res = runCase(cfg, spec(1, "minimal", vpCaseLaw::classical, csv));
+  ASSERT_EQ(res.status, vpRunStatus::Collision) << res.message;
+  EXPECT_NE(res.message.find("link 8 touches the target board"), std::string::npos) << res.message;
+  const Csv c = readCsv(csv.string());
+  expectCsvMatchesResult(c, res, cfg);
+  // 12 cm away with the same turn, nothing touches.
+  const vpRunResult ok =
+      runCase(paper({"control.duration_s=2", "initial.distance_m=0.12", "initial.rx_deg=60"}), spec(1, "minimal", vpCaseLaw::classical, {}));
+  EXPECT_NE(ok.status, vpRunStatus::Collision) << ok.message;
 }
 
 /* Divergence with the default rule (|e| > 3 |e(0)|): the swapped estimated model of

@@ -42,16 +42,19 @@ vpColVector sixVec(double a, double b, double c, double d, double e, double f)
 vpHomogeneousMatrix sampleFlMe() { return vpHomogeneousMatrix(0.01, -0.02, 0.10, 0.3, -0.2, 0.5); }
 
 // Max over steps and joints of |qdot_measured - qdot_command| for a smooth joint-space trajectory
-// under gravity, with the given solver iterations. Also returns the wall time per step.
+// under gravity, with the given solver and iterations. Also returns the wall time per step.
 struct TrackingResult {
   double maxError{0.0};
   double rmsError{0.0};
   double usPerStep{0.0};
+  double maxTorqueRatio{0.0};  // max |tau_i| / tau_max_i
+  unsigned long long fallbacks{0};
 };
 
-TrackingResult trackingError(int iterations, double seconds)
+TrackingResult trackingError(vpSimSolver solver, int iterations, double seconds)
 {
   vpRobotPandaSimParams p;
+  p.solver = solver;
   p.solverIterations = iterations;
   vpRobotPandaSim robot(panda(), p);
   const vpColVector q0 = vpPandaModel::getQNeutral();
@@ -70,15 +73,80 @@ TrackingResult trackingError(int iterations, double seconds)
     robot.setVelocity(vpRobot::JOINT_STATE, qd);
     robot.step();
     robot.getVelocity(vpRobot::JOINT_STATE, qdm);
+    const vpColVector tau = robot.getMotorTorques();
     for (unsigned i = 0; i < 7; ++i) {
       const double e = std::fabs(qdm[i] - qd[i]);
       r.maxError = std::max(r.maxError, e);
       sum2 += e * e;
+      r.maxTorqueRatio = std::max(r.maxTorqueRatio, std::fabs(tau[i]) / panda().data().tauMax[i]);
     }
   }
   const auto t1 = std::chrono::steady_clock::now();
   r.rmsError = std::sqrt(sum2 / (7.0 * n));
   r.usPerStep = std::chrono::duration<double, std::micro>(t1 - t0).count() / n;
+  r.fallbacks = robot.getSolverFallbackCount();
+  return r;
+}
+
+// Velocity steps under gravity: every `hold` steps each joint's command jumps to a new random value
+// in [-amp, amp] (a fraction of qdot_max). Steps whose jump needs more than tau_max (some motor at
+// its bound, |tau_i| >= (1 - 1e-9) tau_max_i) cannot be tracked in one step by any solver; they are
+// counted apart and the error is taken over the others.
+struct StepTrackingResult {
+  double maxError{0.0};          // over the steps with no motor at its bound
+  double maxErrorSaturated{0.0}; // over the steps with a motor at its bound
+  int saturatedSteps{0};
+  int steps{0};
+  double maxTorqueRatio{0.0};
+  unsigned long long fallbacks{0};
+};
+
+StepTrackingResult stepTrackingError(vpSimSolver solver, double ampFraction, int hold, int nSteps, unsigned seed)
+{
+  vpRobotPandaSimParams p;
+  p.solver = solver;
+  vpRobotPandaSim robot(panda(), p);
+  robot.setPosition(vpPandaModel::getQNeutral());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  StepTrackingResult r;
+  vpColVector qd(7, 0.0), qdm;
+  for (int k = 0; k < nSteps; ++k) {
+    if (k % hold == 0) {
+      // stay inside the joint limits: reverse the command once the joint is beyond mid-range
+      vpColVector q;
+      robot.getPosition(vpRobot::JOINT_STATE, q);
+      for (unsigned i = 0; i < 7; ++i) {
+        const double mid = 0.5 * (panda().data().qMin[i] + panda().data().qMax[i]);
+        const double half = 0.5 * (panda().data().qMax[i] - panda().data().qMin[i]);
+        double v = ampFraction * panda().data().qdotMax[i] * u(rng);
+        if (std::fabs(q[i] - mid) > 0.5 * half && v * (q[i] - mid) > 0.0)
+          v = -v;
+        qd[i] = v;
+      }
+      robot.setVelocity(vpRobot::JOINT_STATE, qd);
+    }
+    robot.step();
+    EXPECT_FALSE(robot.jointLimitReached()) << "step " << k << ": the test motion should stay off the limits";
+    robot.getVelocity(vpRobot::JOINT_STATE, qdm);
+    const vpColVector tau = robot.getMotorTorques();
+    bool saturated = false;
+    double err = 0.0;
+    for (unsigned i = 0; i < 7; ++i) {
+      const double ratio = std::fabs(tau[i]) / panda().data().tauMax[i];
+      r.maxTorqueRatio = std::max(r.maxTorqueRatio, ratio);
+      saturated = saturated || ratio >= 1.0 - 1e-9;
+      err = std::max(err, std::fabs(qdm[i] - qd[i]));
+    }
+    ++r.steps;
+    if (saturated) {
+      ++r.saturatedSteps;
+      r.maxErrorSaturated = std::max(r.maxErrorSaturated, err);
+    } else {
+      r.maxError = std::max(r.maxError, err);
+    }
+  }
+  r.fallbacks = robot.getSolverFallbackCount();
   return r;
 }
 
@@ -118,25 +186,70 @@ TEST(RobotPandaSim, ModelKinematicsMatchBulletLinkPoses)
   std::printf("max |Bullet - FK| over 200 poses x 9 frames: %.3g\n", worst);
 }
 
-// The test that chose vpRobotPandaSimParams::solverIterations (see README for the table).
+// The test that chose vpRobotPandaSimParams::solverIterations for the PGS solver (and the MLCP
+// solver's PGS fallback). See README for the table.
 TEST(RobotPandaSim, VelocityTrackingErrorVsSolverIterations)
 {
   const int its[] = {5, 10, 20, 50, 100};
   double errDefault = 0.0, err5 = 0.0;
-  std::printf("iterations  max|qdot-qdot*| (rad/s)  rms (rad/s)  us/step\n");
+  std::printf("PGS iterations  max|qdot-qdot*| (rad/s)  rms (rad/s)  us/step\n");
   for (int it : its) {
-    const TrackingResult r = trackingError(it, 3.0);
-    std::printf("%10d  %22.3g  %11.3g  %7.1f\n", it, r.maxError, r.rmsError, r.usPerStep);
+    const TrackingResult r = trackingError(vpSimSolver::PGS, it, 3.0);
+    std::printf("%14d  %22.3g  %11.3g  %7.1f\n", it, r.maxError, r.rmsError, r.usPerStep);
     if (it == vpRobotPandaSimParams().solverIterations)
       errDefault = r.maxError;
     if (it == 5)
       err5 = r.maxError;
+    EXPECT_EQ(r.fallbacks, 0u);
   }
   ASSERT_GT(errDefault, 0.0) << "the default iteration count is not in the table";
   // Bound used by the case study: 1e-4 rad/s, i.e. < 1e-4 of the paper's joint speeds
   // (~0.1-1 rad/s), negligible against the 5 mm sensor noise.
   EXPECT_LT(errDefault, 1e-4);
   EXPECT_GT(err5, errDefault);  // iterations matter: the test can tell the settings apart
+  const TrackingResult m = trackingError(vpSimSolver::MLCP_Dantzig, vpRobotPandaSimParams().solverIterations, 3.0);
+  std::printf("MLCP (Dantzig)  %21.3g  %11.3g  %7.1f   fallbacks to PGS: %llu\n", m.maxError, m.rmsError, m.usPerStep,
+              m.fallbacks);
+  EXPECT_LT(m.maxError, errDefault) << "the direct solver should beat the default PGS";
+}
+
+// The test that chose the default solver, vpSimSolver::MLCP_Dantzig: its velocity tracking error
+// under gravity, on the smooth trajectory above and under random velocity steps.
+TEST(RobotPandaSim, VelocityTrackingErrorMLCP)
+{
+  ASSERT_EQ(vpRobotPandaSimParams().solver, vpSimSolver::MLCP_Dantzig);
+  // Bound: measured 1.1e-16-2.2e-16 rad/s, i.e. one or two ulps of qdot ~ 1 rad/s (max over 3 s
+  // of the sine trajectory and over the steps off the torque bound of the velocity-step runs, all 7
+  // joints, seeds 1-3). 1e-12 allows for the conditioning of the 21-row LCP (7 motor rows, 14
+  // limit rows; the joint-space inertia spans ~3 decades between joint 1 and joint 7) in other
+  // configurations, and stays 2.5e5 times below the 50-iteration PGS's 2.5e-7 rad/s measured
+  // above: a silent fallback to PGS fails it.
+  const double kBound = 1e-12;
+  const TrackingResult sine = trackingError(vpSimSolver::MLCP_Dantzig, vpRobotPandaSimParams().solverIterations, 3.0);
+  std::printf("MLCP, sine trajectory: max |qdot - qdot*| = %.3g rad/s, rms %.3g, max |tau|/tau_max %.3f, %.1f us/step, "
+              "fallbacks %llu\n", sine.maxError, sine.rmsError, sine.maxTorqueRatio, sine.usPerStep, sine.fallbacks);
+  EXPECT_LT(sine.maxError, kBound);
+  EXPECT_EQ(sine.fallbacks, 0u);
+  EXPECT_LT(sine.maxTorqueRatio, 1.0);  // this trajectory never needs the torque bound
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    // small steps (jumps up to 1 % of qdot_max every 50 ms, i.e. <= 50 rad/s^2 for one step):
+    // feasible within tau_max at every step (5 % already saturates joint 1 or 2 now and then)
+    const StepTrackingResult small = stepTrackingError(vpSimSolver::MLCP_Dantzig, 0.005, 50, 1500, seed);
+    // large steps (60 % of qdot_max every 100 ms): the first step after a jump saturates motors
+    const StepTrackingResult large = stepTrackingError(vpSimSolver::MLCP_Dantzig, 0.6, 100, 1500, seed);
+    std::printf("MLCP, velocity steps (seed %u): 0.5 %% of qdot_max: max error %.3g rad/s, %d/%d steps at a torque bound; "
+                "60 %%: max error %.3g rad/s off the bound, %.3g at the bound (%d/%d steps), max |tau|/tau_max %.6f; "
+                "fallbacks %llu, %llu\n",
+                seed, small.maxError, small.saturatedSteps, small.steps, large.maxError, large.maxErrorSaturated,
+                large.saturatedSteps, large.steps, large.maxTorqueRatio, small.fallbacks, large.fallbacks);
+    EXPECT_EQ(small.saturatedSteps, 0) << "seed " << seed;
+    EXPECT_LT(small.maxError, kBound) << "seed " << seed;
+    EXPECT_LT(large.maxError, kBound) << "seed " << seed;
+    EXPECT_GT(large.saturatedSteps, 0) << "seed " << seed << ": the large steps should hit the torque bound";
+    EXPECT_GT(large.maxErrorSaturated, 1e-3) << "seed " << seed << ": a saturated step cannot be tracked exactly";
+    EXPECT_LE(large.maxTorqueRatio, 1.0 + 1e-9) << "seed " << seed;  // the Dantzig solver honours the motor bounds
+    EXPECT_EQ(small.fallbacks + large.fallbacks, 0u) << "seed " << seed;
+  }
 }
 
 TEST(RobotPandaSim, JointPositionLimitIsEnforced)
@@ -408,4 +521,81 @@ TEST(RobotPandaSim, TargetPlaneFollowsThePose)
   const vpHomogeneousMatrix fMe = robot.get_fMe();
   const vpColVector c = fMe.inverse() * vpColVector(std::vector<double>{0.8, 0.0, 0.4, 1.0});
   EXPECT_NEAR(Pe.getA() * c[0] + Pe.getB() * c[1] + Pe.getC() * c[2] + Pe.getD(), 0.0, 1e-14);
+}
+
+// The MLCP solver at the joint limits: a weak joint 2 (5 Nm, the arm needs ~40 Nm) sags under
+// gravity onto its upper limit, which only the btMultiBodyJointLimitConstraint can hold (the
+// command blocking of step 3 cannot: the motor has no torque left). The constraint's rows are
+// then active in the LCP; the Dantzig solver must solve them without falling back to PGS.
+TEST(RobotPandaSim, LimitConstraintHoldsASaggingJoint)
+{
+  for (vpSimSolver solver : {vpSimSolver::MLCP_Dantzig, vpSimSolver::PGS}) {
+    vpPandaModelData d = panda().data();
+    d.tauMax[1] = 5.0;
+    const vpPandaModel weak(d);
+    vpRobotPandaSimParams p;
+    p.solver = solver;
+    vpRobotPandaSim robot(weak, p);
+    const vpColVector q0(std::vector<double>{0.0, 1.5, 0.0, -0.5, 0.0, 1.5, 0.0});
+    robot.setPosition(q0);
+    double qMax2 = -10.0;
+    vpColVector q, qd;
+    for (int k = 0; k < 1500; ++k) {
+      robot.step();
+      robot.getPosition(vpRobot::JOINT_STATE, q);
+      qMax2 = std::max(qMax2, q[1]);
+      if (getenv("H7DBG") && solver == vpSimSolver::MLCP_Dantzig) {
+        robot.getVelocity(vpRobot::JOINT_STATE, qd);
+        std::printf("k %d q2-qmax %.3e qd2 %.3e tau2 %.4f fb %llu cmd %.3e\n", k, q[1] - d.qMax[1], qd[1], robot.getMotorTorques()[1], robot.getSolverFallbackCount(), robot.getJointVelocityCommand()[1]);
+      }
+    }
+    robot.getVelocity(vpRobot::JOINT_STATE, qd);
+    const double over = qMax2 - d.qMax[1];
+    std::printf("%s: weak joint 2 sagging onto its limit %.4f rad: max overshoot %.3g rad, final q2 - qmax %.3g rad, "
+                "final |qdot2| %.3g rad/s, fallbacks to PGS %llu\n",
+                solver == vpSimSolver::PGS ? "PGS " : "MLCP", d.qMax[1], over, q[1] - d.qMax[1], std::fabs(qd[1]),
+                robot.getSolverFallbackCount());
+    EXPECT_GT(qMax2, d.qMax[1] - 1e-3) << "the joint should reach its limit";  // the test exercises the constraint
+    // Bound: measured overshoot ~1e-3 rad for both solvers (the constraint corrects the position
+    // error by Baumgarte feedback over a few steps); 1e-2 rad (0.6 deg) keeps a margin of ~3.
+    EXPECT_LT(over, 1e-2);
+    EXPECT_LT(std::fabs(qd[1]), 1e-3) << "the joint should rest on its limit";
+    EXPECT_EQ(robot.getSolverFallbackCount(), 0u);
+  }
+}
+
+// robotTargetContact: off by default, the arm passes through the board; on, the board stops it.
+TEST(RobotPandaSim, ArmBoardContactIsOptional)
+{
+  ASSERT_FALSE(vpRobotPandaSimParams().robotTargetContact);
+  for (bool contact : {false, true}) {
+    vpRobotPandaSimParams p;
+    p.robotTargetContact = contact;
+    vpRobotPandaSim robot(panda(), p);
+    // Horizontal board 5 cm below the flange (neutral pose: the flange points down), facing up.
+    const vpHomogeneousMatrix fMfl = robot.get_fMflange();
+    const double zBoard = fMfl[2][3] - 0.05;
+    robot.setTarget(vpHomogeneousMatrix(fMfl[0][3], fMfl[1][3], zBoard, 0, 0, 0), 1.0, 1.0);
+    robot.setVelocity(vpRobot::REFERENCE_FRAME, sixVec(0.0, 0.0, -0.05, 0.0, 0.0, 0.0));  // down, 0.1 m in 2 s
+    double penetration = -1.0;  // max over steps and arm capsules of (radius - height above the board)
+    vpSceneSnapshot snap;
+    for (int k = 0; k < 2000; ++k) {
+      robot.step();
+      robot.fillSnapshot(snap);
+      for (const vpSnapshotCapsule &c : snap.capsules)
+        if (c.link <= 7)
+          penetration = std::max(penetration, c.radius - (std::min(c.p0[2], c.p1[2]) - zBoard));
+    }
+    std::printf("arm-board contact %s: max penetration of the arm's capsules into the board %.4f m, flange height "
+                "above the board %.4f m, fallbacks to PGS %llu\n",
+                contact ? "on " : "off", penetration, robot.get_fMflange()[2][3] - zBoard, robot.getSolverFallbackCount());
+    if (contact) {
+      // Bound: Bullet resolves penetration by Baumgarte feedback; measured ~1 mm. 5 mm is well
+      // below the 50 mm the arm would go through without contact.
+      EXPECT_LT(penetration, 5e-3);
+      EXPECT_GT(penetration, -1e-3) << "the arm should be pressing on the board";
+    } else {
+      EXPECT_GT(penetration, 0.05) << "without contact the arm goes through the board";
+    }
+  }
 }

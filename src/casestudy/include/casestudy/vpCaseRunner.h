@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
 
 #include <visp_proximity/sim/vpSimProximitySensors.h>
 
@@ -25,7 +26,8 @@ enum class vpRunStatus {
   TargetLost,    //!< a sensor saw nothing (no hit or beyond max range)
   JointLimit,    //!< the robot reached a joint position limit
   Singular,      //!< interaction matrix singular (eq. 21) or robot at a singularity
-  NonFinite      //!< a NaN or inf appeared in a computed quantity
+  NonFinite,     //!< a NaN or inf appeared in a computed quantity
+  Collision      //!< a capsule of the arm (or the array's body) touches the target board
 };
 const char *toString(vpRunStatus s);
 
@@ -67,6 +69,11 @@ const char *toString(vpSimRangeStatus s);
     cannot be set up physically (initial pose unreachable, target not seen at start): in that case
     no file is written. */
 vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec);
+
+/*! Index of the first capsule of \p snap (F_0) that touches the board of size \p w x \p h centred in
+    the plane z = 0 of F_T (\p tMf = F_0 expressed in F_T), or -1. A segment is closest to a plane at
+    an end point or where it crosses it; the board's edges are widened by the capsule's radius. */
+int vpCapsuleTouchingBoard(const vpSceneSnapshot &snap, const vpHomogeneousMatrix &tMf, double w, double h);
 
 /*! Writes results/summary.csv (one row per run, columns documented in the README). */
 void writeSummary(const std::string &path, const std::vector<vpRunResult> &results);

@@ -2,8 +2,8 @@
   \file vpCsvLog.h
   \brief CSV writer of the case-study runs (the contract of the README, section "CSV output").
   Fixed column set per run, one row per control step, each row flushed so that a run that stops
-  keeps everything written so far. Numbers are printed with "%.17g" (round-trip exact, so the
-  same run gives the same bytes).
+  keeps everything written so far. Numbers are printed in the shortest form that reads back to the
+  same double (std::to_chars: exact and locale-free, so the same run gives the same bytes).
 */
 #pragma once
 
