@@ -4,6 +4,7 @@
 #   scripts/reproduce.sh                  # everything, results in results/
 #   RESULTS=out scripts/reproduce.sh      # another output folder
 #   RENDER=0 scripts/reproduce.sh         # no scene snapshots
+#   VIDEO=25 scripts/reproduce.sh         # also an AVI video per run at 25 fps (results/videos/)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -14,6 +15,7 @@ cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD_DIR" -j "$(nproc)" --target vpprox_case vpprox_stability_map
 render_opt=()
 [ "$RENDER" = "1" ] && render_opt=(--render)
+[ -n "${VIDEO:-}" ] && render_opt+=(--video "$VIDEO")
 "$BUILD_DIR/apps/vpprox_case" --all --config "$root/config/paper.yaml" --output "$RESULTS" "${render_opt[@]}"
 "$BUILD_DIR/apps/vpprox_stability_map" --config "$root/config/paper.yaml" --output "$RESULTS" | tee "$RESULTS/stability_map.txt"
 /usr/bin/python3 "$root/scripts/plot_results.py" "$RESULTS"
