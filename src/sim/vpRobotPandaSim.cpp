@@ -87,6 +87,29 @@ Eigen::Matrix3d zTo(const Eigen::Vector3d &a)
   return R;
 }
 
+/*! btMultiBodyJointLimitConstraint with both of its rows on side A of the constraint.
+    Bullet's class puts the upper-bound row's Jacobian (-1 on the joint's dof) on side B of a
+    constraint whose two sides are the same multibody. The PGS solver handles that, but
+    btMultiBodyMLCPConstraintSolver (Bullet 3.24) builds the LCP matrix entry between such a row
+    and a later row from the side-A unit-impulse response only, which is zero for it: the upper
+    limits were decoupled from the motors of the joints after them, and the exact solve of that
+    wrong LCP made a joint resting on its upper limit chatter at +-0.09 rad/s (test_sim_robot
+    LimitConstraintHoldsASaggingJoint). Moving the -1 to side A gives the same row (Bullet adds
+    the two sides' J qdot for the relative velocity and applies the impulse through each side's
+    Jacobian), which both solvers then see correctly. */
+class vpJointLimitConstraint : public btMultiBodyJointLimitConstraint
+{
+public:
+  using btMultiBodyJointLimitConstraint::btMultiBodyJointLimitConstraint;
+  void finalizeMultiDof() override
+  {
+    btMultiBodyJointLimitConstraint::finalizeMultiDof();
+    const int dof = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
+    jacobianB(1)[dof] = 0.0;
+    jacobianA(1)[dof] = -1.0;
+  }
+};
+
 void checkFinite(const vpColVector &v, unsigned size, const std::string &what)
 {
   if (v.size() != size)
@@ -116,7 +139,7 @@ struct vpRobotPandaSim::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::array<std::unique_ptr<btMultiBodyJointMotor>, 7> motors;
-  std::array<std::unique_ptr<btMultiBodyJointLimitConstraint>, 7> limits;
+  std::array<std::unique_ptr<vpJointLimitConstraint>, 7> limits;
   std::array<btTransform, 7> comMdh;  // DH frame i+1 in the COM frame of Bullet link i
   // target
   std::unique_ptr<btTriangleMesh> targetMesh;
@@ -297,7 +320,7 @@ void vpRobotPandaSim::Impl::build()
     motors[i] = std::make_unique<btMultiBodyJointMotor>(mb.get(), i, 0.0, d.tauMax[i] * params.dt);
     world->addMultiBodyConstraint(motors[i].get());
     if (params.jointLimitConstraints) {
-      limits[i] = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), i, d.qMin[i], d.qMax[i]);
+      limits[i] = std::make_unique<vpJointLimitConstraint>(mb.get(), i, d.qMin[i], d.qMax[i]);
       world->addMultiBodyConstraint(limits[i].get());
     }
   }

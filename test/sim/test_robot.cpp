@@ -295,6 +295,8 @@ TEST(RobotPandaSim, JointPositionLimitIsEnforced)
   EXPECT_GE(qmin6, panda().data().qMin[5] - 1e-6);
   ASSERT_TRUE(robot.jointLimitReached());
   EXPECT_EQ(*robot.jointLimitReached(), 5);
+  std::printf("joint limits by command blocking (default solver): fallbacks to PGS %llu\n", robot.getSolverFallbackCount());
+  EXPECT_EQ(robot.getSolverFallbackCount(), 0u);  // the direct solver handled every step
   // teleporting outside the limits is refused
   q[5] = panda().data().qMin[5] - 0.01;
   EXPECT_THROW(robot.setPosition(q), vpSimException);
@@ -319,6 +321,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
     }
     EXPECT_LE(ratio, 1.0 + 1e-9);
     EXPECT_GT(ratio, 0.5) << "the velocity steps should load the motors";  // the test exercises the limit
+    EXPECT_EQ(robot.getSolverFallbackCount(), 0u);  // the bounds were the Dantzig solver's, not PGS's
     std::printf("max |tau_i| / tau_max_i under velocity steps: %.4f\n", ratio);
   }
   // A weak joint 2 (5 Nm instead of 87) cannot hold the arm against gravity: its torque
@@ -340,6 +343,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
     robot.getPosition(vpRobot::JOINT_STATE, q);
     EXPECT_LE(maxTau, 5.0 * (1 + 1e-9));
     EXPECT_NEAR(maxTau, 5.0, 1e-6);
+    EXPECT_EQ(robot.getSolverFallbackCount(), 0u);
     EXPECT_GT(std::fabs(q[1] - q0[1]), 0.05) << "joint 2 should sag under gravity";
   }
 }
@@ -524,9 +528,12 @@ TEST(RobotPandaSim, TargetPlaneFollowsThePose)
 }
 
 // The MLCP solver at the joint limits: a weak joint 2 (5 Nm, the arm needs ~40 Nm) sags under
-// gravity onto its upper limit, which only the btMultiBodyJointLimitConstraint can hold (the
-// command blocking of step 3 cannot: the motor has no torque left). The constraint's rows are
-// then active in the LCP; the Dantzig solver must solve them without falling back to PGS.
+// gravity onto its upper limit, which only the joint-limit constraint can hold (the command
+// blocking of step 3 cannot: the motor has no torque left). The constraint's rows are then active
+// in the LCP. With Bullet's own btMultiBodyJointLimitConstraint the MLCP solver made the joint
+// chatter on the limit at +-0.087 rad/s with the motor alternating between -5 and +5 Nm, and fell
+// back to PGS 34 times (see vpJointLimitConstraint in vpRobotPandaSim.cpp); the joint must now
+// come to rest on the limit like it does with PGS.
 TEST(RobotPandaSim, LimitConstraintHoldsASaggingJoint)
 {
   for (vpSimSolver solver : {vpSimSolver::MLCP_Dantzig, vpSimSolver::PGS}) {
@@ -544,10 +551,6 @@ TEST(RobotPandaSim, LimitConstraintHoldsASaggingJoint)
       robot.step();
       robot.getPosition(vpRobot::JOINT_STATE, q);
       qMax2 = std::max(qMax2, q[1]);
-      if (getenv("H7DBG") && solver == vpSimSolver::MLCP_Dantzig) {
-        robot.getVelocity(vpRobot::JOINT_STATE, qd);
-        std::printf("k %d q2-qmax %.3e qd2 %.3e tau2 %.4f fb %llu cmd %.3e\n", k, q[1] - d.qMax[1], qd[1], robot.getMotorTorques()[1], robot.getSolverFallbackCount(), robot.getJointVelocityCommand()[1]);
-      }
     }
     robot.getVelocity(vpRobot::JOINT_STATE, qd);
     const double over = qMax2 - d.qMax[1];
@@ -556,39 +559,65 @@ TEST(RobotPandaSim, LimitConstraintHoldsASaggingJoint)
                 solver == vpSimSolver::PGS ? "PGS " : "MLCP", d.qMax[1], over, q[1] - d.qMax[1], std::fabs(qd[1]),
                 robot.getSolverFallbackCount());
     EXPECT_GT(qMax2, d.qMax[1] - 1e-3) << "the joint should reach its limit";  // the test exercises the constraint
-    // Bound: measured overshoot ~1e-3 rad for both solvers (the constraint corrects the position
-    // error by Baumgarte feedback over a few steps); 1e-2 rad (0.6 deg) keeps a margin of ~3.
-    EXPECT_LT(over, 1e-2);
-    EXPECT_LT(std::fabs(qd[1]), 1e-3) << "the joint should rest on its limit";
-    EXPECT_EQ(robot.getSolverFallbackCount(), 0u);
+    // Bound: measured overshoot 1.37e-3 rad for both solvers: the joint hits the limit at 2.7 rad/s
+    // and Bullet adds the limit rows only once the limit is passed (one step of 2.7e-3 rad at most),
+    // then pushes back by Baumgarte feedback (erp 0.2 per step). 5e-3 rad (0.3 deg) keeps a margin.
+    EXPECT_LT(over, 5e-3);
+    EXPECT_LT(std::fabs(q[1] - d.qMax[1]), 1e-5) << "the joint should rest on its limit";
+    EXPECT_LT(std::fabs(qd[1]), 1e-6) << "the joint should rest on its limit";
+    for (unsigned i = 0; i < 7; ++i)
+      EXPECT_LE(std::fabs(robot.getMotorTorques()[i]), d.tauMax[i] * (1 + 1e-9)) << "joint " << i + 1;
+    // The Dantzig solver fails (and Bullet solves that step by PGS) when the motor row and the limit
+    // row of the same joint, which have the same Jacobian up to the sign, are both unbounded in its
+    // pivoting: measured once in the 1500 steps, as the joint settles. The chattering version
+    // above fell back 34 times.
+    EXPECT_LE(robot.getSolverFallbackCount(), 5u);
   }
 }
 
-// robotTargetContact: off by default, the arm passes through the board; on, the board stops it.
+// robotTargetContact: off by default, the arm passes through the board; on, the board stops it,
+// with either solver. Measured: with contact rows the Dantzig solver fails at most steps in
+// contact (1032 of the 1281 steps here) and Bullet solves those steps by PGS, so with contact on
+// the MLCP setting is PGS plus a failed attempt (still 42 vs 52 us/step here, loop included).
 TEST(RobotPandaSim, ArmBoardContactIsOptional)
 {
   ASSERT_FALSE(vpRobotPandaSimParams().robotTargetContact);
-  for (bool contact : {false, true}) {
+  struct Setting {
+    bool contact;
+    vpSimSolver solver;
+  };
+  for (const Setting &st : {Setting{false, vpSimSolver::MLCP_Dantzig}, Setting{true, vpSimSolver::MLCP_Dantzig},
+                            Setting{true, vpSimSolver::PGS}}) {
+    const bool contact = st.contact;
     vpRobotPandaSimParams p;
     p.robotTargetContact = contact;
+    p.solver = st.solver;
     vpRobotPandaSim robot(panda(), p);
-    // Horizontal board 5 cm below the flange (neutral pose: the flange points down), facing up.
+    // Horizontal 0.3 m x 0.3 m board 5 cm below the flange (neutral pose: the flange points down),
+    // facing up; only the hand end of the arm (links 6 and 7) is above it.
     const vpHomogeneousMatrix fMfl = robot.get_fMflange();
     const double zBoard = fMfl[2][3] - 0.05;
-    robot.setTarget(vpHomogeneousMatrix(fMfl[0][3], fMfl[1][3], zBoard, 0, 0, 0), 1.0, 1.0);
+    robot.setTarget(vpHomogeneousMatrix(fMfl[0][3], fMfl[1][3], zBoard, 0, 0, 0), 0.3, 0.3);
     robot.setVelocity(vpRobot::REFERENCE_FRAME, sixVec(0.0, 0.0, -0.05, 0.0, 0.0, 0.0));  // down, 0.1 m in 2 s
     double penetration = -1.0;  // max over steps and arm capsules of (radius - height above the board)
+    int touching = 0;           // steps with a capsule within 1 mm of the board
     vpSceneSnapshot snap;
+    const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < 2000; ++k) {
       robot.step();
       robot.fillSnapshot(snap);
+      double pen = -1.0;
       for (const vpSnapshotCapsule &c : snap.capsules)
-        if (c.link <= 7)
-          penetration = std::max(penetration, c.radius - (std::min(c.p0[2], c.p1[2]) - zBoard));
+        if (c.link == 6 || c.link == 7)
+          pen = std::max(pen, c.radius - (std::min(c.p0[2], c.p1[2]) - zBoard));
+      penetration = std::max(penetration, pen);
+      touching += pen > -1e-3 ? 1 : 0;
     }
-    std::printf("arm-board contact %s: max penetration of the arm's capsules into the board %.4f m, flange height "
-                "above the board %.4f m, fallbacks to PGS %llu\n",
-                contact ? "on " : "off", penetration, robot.get_fMflange()[2][3] - zBoard, robot.getSolverFallbackCount());
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 2000;
+    std::printf("arm-board contact %s, %s: max penetration of the arm's capsules into the board %.4f m, flange height "
+                "above the board %.4f m, %d steps touching, fallbacks to PGS %llu, %.1f us/step\n",
+                contact ? "on " : "off", st.solver == vpSimSolver::PGS ? "PGS " : "MLCP", penetration,
+                robot.get_fMflange()[2][3] - zBoard, touching, robot.getSolverFallbackCount(), us);
     if (contact) {
       // Bound: Bullet resolves penetration by Baumgarte feedback; measured ~1 mm. 5 mm is well
       // below the 50 mm the arm would go through without contact.
@@ -598,4 +627,64 @@ TEST(RobotPandaSim, ArmBoardContactIsOptional)
       EXPECT_GT(penetration, 0.05) << "without contact the arm goes through the board";
     }
   }
+}
+
+// The Cartesian-to-joint conversion (class description, step 1) against the DLS formula computed
+// independently with ViSP: sigma_min from vpMatrix::svd of get_fJe(), lambda^2 = (1 - (sigma_min /
+// threshold)^2) maxDamping^2 below the threshold, qdot* = fJe^T (fJe fJe^T + lambda^2 I)^-1 v.
+// The step decides the damping by a Cholesky test and computes sigma_min on demand; the result
+// must be the formula's on both sides of the threshold. A threshold of 0.12 (instead of 0.05)
+// puts part of the random poses on each side.
+TEST(RobotPandaSim, CartesianConversionMatchesTheDlsFormula)
+{
+  vpRobotPandaSimParams p;
+  p.singularValueThreshold = 0.12;
+  p.maxDamping = 0.08;
+  vpRobotPandaSim robot(panda(), p);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int damped = 0, undamped = 0;
+  double worstCmd = 0.0, worstSigma = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    vpColVector q = randomQ(rng, 0.2);
+    if (k % 3 == 0) {  // near the stretched-arm singularity: q2, q4, q6 close to 0 (q4 within its range)
+      q[1] = 0.3 * u(rng);
+      q[3] = -0.0698 - 0.2 - 0.3 * std::fabs(u(rng));
+      q[5] = 0.3 * u(rng) + 0.3;
+    }
+    robot.setPosition(q);
+    const vpColVector v = sixVec(0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng), 0.02 * u(rng), 0.02 * u(rng), 0.02 * u(rng));
+    const vpMatrix J = robot.get_fJe();
+    robot.setVelocity(vpRobot::REFERENCE_FRAME, v);
+    robot.step();
+    if (robot.jointLimitReached() || robot.getCommandScale() < 1.0)
+      continue;  // blocking or saturation changed the command: not this test's subject
+    vpMatrix U = J.t();  // 7x6: svd of J^T gives the 6 singular values of J
+    vpColVector w;
+    vpMatrix V;
+    U.svd(w, V);
+    const double smin = *std::min_element(w.data, w.data + w.size());
+    const bool near = smin < p.singularValueThreshold;
+    const double r = smin / p.singularValueThreshold;
+    const double lambda2 = near ? (1.0 - r * r) * p.maxDamping * p.maxDamping : 0.0;
+    vpMatrix A = J * J.t();
+    for (unsigned i = 0; i < 6; ++i)
+      A[i][i] += lambda2;
+    const vpColVector ref = J.t() * (A.inverseByLU() * v);
+    const vpColVector cmd = robot.getJointVelocityCommand();
+    ASSERT_TRUE(robot.getSmallestSingularValue());
+    EXPECT_EQ(robot.isNearSingularity(), near) << "pose " << k << ", sigma_min " << smin;
+    worstSigma = std::max(worstSigma, std::fabs(*robot.getSmallestSingularValue() - smin));
+    for (unsigned i = 0; i < 7; ++i)
+      worstCmd = std::max(worstCmd, std::fabs(cmd[i] - ref[i]) / (1e-3 + std::fabs(ref[i])));
+    (near ? damped : undamped)++;
+  }
+  std::printf("DLS conversion vs formula: %d damped, %d undamped poses; max relative command difference %.3g, "
+              "max |sigma_min - svd| %.3g\n", damped, undamped, worstCmd, worstSigma);
+  EXPECT_GT(damped, 20);
+  EXPECT_GT(undamped, 20);
+  EXPECT_LT(worstCmd, 1e-9);  // rounding (LDLT/LU of a matrix with condition number up to ~1e3)
+  // sigma_min as sqrt(lambda_min(fJe fJe^T)) carries an absolute error ~ eps ||fJe||^2 / sigma_min
+  // (measured 5e-13 against the SVD); 5e-12 is far below any threshold one would set.
+  EXPECT_LT(worstSigma, 5e-12);
 }

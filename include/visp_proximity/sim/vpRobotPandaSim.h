@@ -19,6 +19,21 @@
 #include <visp_proximity/sim/vpPandaModel.h>
 #include <visp_proximity/sim/vpSceneSnapshot.h>
 
+/*! Constraint solver of the physics step (the 7 joint motors, the 7 joint-limit constraints and,
+    when enabled, the arm-board contacts).
+    - MLCP_Dantzig (default): Bullet's direct solver, btMultiBodyMLCPConstraintSolver with
+      btDantzigSolver. It solves the boxed LCP of all rows exactly (motor impulses within
+      +-tau_max dt, limit impulses >= 0). Measured by test_sim_robot
+      (VelocityTrackingErrorMLCP): velocity tracking error at rounding level (about 1e-15 rad/s),
+      at 0.4-0.5 times the cost of 50 PGS iterations. When the Dantzig solver reports a failure,
+      Bullet falls back to PGS with solverIterations for that step (getSolverFallbackCount()):
+      measured once as a joint settles on its limit (test LimitConstraintHoldsASaggingJoint), and
+      at most steps with arm-board contact rows (robotTargetContact, ArmBoardContactIsOptional),
+      where the result is then PGS's.
+    - PGS: projected Gauss-Seidel, btMultiBodyConstraintSolver, solverIterations sweeps
+      (tracking error about 3e-5 rad/s at 50 iterations, 3-5e-3 at 10). */
+enum class vpSimSolver { MLCP_Dantzig, PGS };
+
 /*! Bullet shape of the target board (the triangle mesh is the one validated to 1e-9 m by
     test_sim_sensors; the box is kept only to measure why it was not chosen). */
 enum class vpSimTargetShape { TriangleMesh, Box };
@@ -26,11 +41,15 @@ enum class vpSimTargetShape { TriangleMesh, Box };
 /*! Settings of the simulated robot. The defaults are those used by the case study. */
 struct vpRobotPandaSimParams {
   double dt{1e-3};  //!< physics step (s), FrankaSim-like 1 kHz, in (0, 0.01]
-  /*! Iterations of Bullet's multibody constraint solver (>= 1). 50 was chosen from
-      test_sim_robot's VelocityTrackingErrorVsSolverIterations (see README). */
+  /*! Constraint solver (see vpSimSolver). The default MLCP_Dantzig was chosen from
+      test_sim_robot's VelocityTrackingErrorMLCP and VelocityTrackingErrorVsSolverIterations. */
+  vpSimSolver solver{vpSimSolver::MLCP_Dantzig};
+  /*! Iterations of the PGS solver (solver = PGS), and of the PGS fallback of the MLCP solver
+      (>= 1). 50 was chosen from test_sim_robot's VelocityTrackingErrorVsSolverIterations. */
   int solverIterations{50};
-  /*! Bullet's m_leastSquaresResidualThreshold: the solver stops before solverIterations once the
-      squared residual is below it (0 = always run every iteration). >= 0. */
+  /*! Bullet's m_leastSquaresResidualThreshold: the PGS solver stops before solverIterations once
+      the squared residual is below it (0 = always run every iteration; unused by the MLCP
+      solver unless it falls back). >= 0. */
   double solverResidualThreshold{0.0};
   double gravity{9.81};  //!< m/s^2 along -z of F_0, >= 0
   /*! Add a btMultiBodyJointLimitConstraint per joint as a backstop to the braking of the command
@@ -43,9 +62,14 @@ struct vpRobotPandaSimParams {
   double maxDamping{0.05};  //!< lambda_max of the damped least squares, >= 0
   vpSimTargetShape targetShape{vpSimTargetShape::TriangleMesh};
   double targetThickness{0.01};  //!< m, box shape only (the board's back face is at z = -thickness)
-  /*! When true the arm's capsules collide with the target board (contact, no friction model
-      beyond Bullet's default); the sensor rays never see the arm either way. */
-  bool robotTargetContact{true};
+  /*! When true the arm's capsules collide with the target board (contact dynamics: contact and
+      friction rows in the constraint solver, GJK/EPA of the capsules against the board). Off by
+      default: touching the board is not part of the case study (its runner detects a capsule
+      touching the board geometrically and stops with a status), and the contact pairs cost
+      about 40-60 % of a bare step whenever the links come near the board, touching or not
+      (docs/benchmarks.md). Turn it on to simulate pushing against the board. The sensor rays
+      never see the arm either way. */
+  bool robotTargetContact{false};
 };
 
 /*!
@@ -72,7 +96,17 @@ struct vpRobotPandaSimParams {
   4. one btMultiBodyJointMotor per joint tracks qdot* with max impulse tau_max * dt, so the motor
      torque never exceeds tau_max (gravity is held by the same motors, as the real robot's
      internal gravity compensation would);
-  5. Bullet steps once: stepSimulation(dt, 0, dt).
+  5. Bullet steps once: stepSimulation(dt, 0, dt). The motor, limit (and contact) rows are solved
+     by Bullet's direct MLCP solver by default (exact: the joint velocities reach qdot* within
+     rounding whenever no torque bound or limit is active), or by projected Gauss-Seidel
+     (vpRobotPandaSimParams::solver).
+
+  The step does not factor fJe twice: sigma_min(fJe) is only needed for the damping decision,
+  which a Cholesky factorization of fJe fJe^T - threshold^2 I settles away from the singular
+  region; the eigen-solve runs only near it, and getSmallestSingularValue() computes sigma_min
+  on demand otherwise (same value, same rule).
+
+  Arm-board contact is off by default (vpRobotPandaSimParams::robotTargetContact).
 
   Cartesian commands are first saturated by scaling the whole twist so that |v| <= 1.7 m/s and
   |omega| <= 2.5 rad/s (the model's v_max, w_max); getCommandScale() reports the factor.
@@ -137,10 +171,14 @@ public:
   /*! Joint torques applied by the motors during the last step (Nm): motor impulse / dt. The joint
       limit constraints' reaction (a mechanical stop) is not included. */
   vpColVector getMotorTorques() const;
+  /*! Number of physics steps at which the MLCP solver failed and Bullet solved the step with
+      PGS instead (solverIterations). Always 0 with vpSimSolver::PGS. */
+  unsigned long long getSolverFallbackCount() const;
   /*! Index (0..6) of the first joint whose command was blocked by its position limit at the last
       step, or nullopt. */
   std::optional<int> jointLimitReached() const;
-  /*! sigma_min of fJe at the last Cartesian-to-joint conversion (nullopt before any). */
+  /*! sigma_min of fJe at the last Cartesian-to-joint conversion (nullopt before any). Computed on
+      demand (a 6x6 symmetric eigen-solve) when that step could decide the damping without it. */
   std::optional<double> getSmallestSingularValue() const;
   /*! True when the last Cartesian conversion used damping (sigma_min < threshold). */
   bool isNearSingularity() const;
