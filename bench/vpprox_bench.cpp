@@ -330,7 +330,7 @@ namespace
 // Part 2 summary: per physics step (1 kHz), 100 Hz pieces amortised over 10 physics steps.
 void printSimSummary(const RatioReporter &rep)
 {
-  const std::string bare = "BM_BareBulletStep/50", joint = "BM_SimStep_JointCommand/50",
+  const std::string bare = "BM_BareBulletStep_MLCP/10", joint = "BM_SimStep_JointCommand/50",
                     cart = "BM_SimStep_CartesianCommand/50", loop = "BM_ClosedLoopStep/redundant:0/contact:1",
                     loopNoContact = "BM_ClosedLoopStep/redundant:0/contact:0";
   const char *pieces[][2] = {{"BM_SimSensorsSampleNow/redundant:0", "ray casts (sampleNow, 3 rays)"},
@@ -340,7 +340,7 @@ void printSimSummary(const RatioReporter &rep)
                              {"BM_SimLogRow", "CSV row (assembly + %.17g + fflush)"}};
   if (!rep.has(bare)) return;
   const double b = rep.seconds(bare);
-  std::printf("\n---- closed loop, per 1 kHz physics step (CPU time; default settings: 50 solver iterations) ----\n");
+  std::printf("\n---- closed loop, per 1 kHz physics step (CPU time; default settings: direct MLCP solver) ----\n");
   std::printf("%-48s %9.2f us  (100 %%)\n", "bare Bullet step (same arm, motors, limits)", b * 1e6);
   auto line = [&](const char *what, double sec) {
     std::printf("%-48s %9.2f us  (%6.1f %% of the bare step)\n", what, sec * 1e6, 100.0 * sec / b);
@@ -390,7 +390,8 @@ void printSimSummary(const RatioReporter &rep)
   }
   if (rep.has("BM_BareBulletStep_MLCP/10"))
     std::printf("bare step, direct MLCP (Dantzig) solver: %.2f us (%.2f x the 50-iteration PGS step)\n",
-                rep.seconds("BM_BareBulletStep_MLCP/10") * 1e6, rep.seconds("BM_BareBulletStep_MLCP/10") / b);
+                rep.seconds("BM_BareBulletStep_MLCP/10") * 1e6,
+                rep.has("BM_BareBulletStep/50") ? rep.seconds("BM_BareBulletStep_MLCP/10") / rep.seconds("BM_BareBulletStep/50") : 0.0);
 }
 #endif
 

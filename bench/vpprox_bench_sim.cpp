@@ -434,13 +434,15 @@ BENCHMARK(BM_RunCase)->ArgName("case")->Arg(1)->Arg(4)->Unit(benchmark::kMillise
 bool vpproxBenchSimCheck()
 {
   bool ok = true;
-  for (int it : {10, 30, 50}) {
-    vpBenchBareBullet bare(model(), it);
+  for (int it : {10, 30, 50, 0}) {  // 0: the direct MLCP solver (the simulator's default; PGS fallback 50)
+    const bool mlcp = it == 0;
+    vpBenchBareBullet bare(model(), mlcp ? 50 : it, true, mlcp ? vpBareSolver::MLCP_Dantzig : vpBareSolver::PGS);
     const vpColVector q = q0();
     bare.setPosition(q.data);
     bare.setVelocityTargets(kQdot);
     vpRobotPandaSimParams p;
-    p.solverIterations = it;
+    p.solver = mlcp ? vpSimSolver::MLCP_Dantzig : vpSimSolver::PGS;
+    p.solverIterations = mlcp ? 50 : it;
     vpRobotPandaSim robot(model(), p);
     robot.setPosition(q);
     vpColVector qd(7), qr(7), vr(7);
@@ -462,7 +464,7 @@ bool vpproxBenchSimCheck()
       }
     }
     const bool good = dq <= 1e-9 && std::isfinite(errBare);
-    std::printf("check bare Bullet vs vpRobotPandaSim, %d solver iterations: max |q_bare - q_sim| = %.3g rad over 300 "
+    std::printf("check bare Bullet vs vpRobotPandaSim, %d solver iterations (0: MLCP): max |q_bare - q_sim| = %.3g rad over 300 "
                 "steps, velocity tracking error (steps 100-300) bare %.3g, sim %.3g rad/s %s\n",
                 it, dq, errBare, errRobot, good ? "OK" : "MISMATCH");
     ok = ok && good;
