@@ -5,3 +5,6 @@ vpprox_add_gtest(test_proximity_servo SOURCES testServoProximity.cpp LIBS proxim
 vpprox_add_gtest(test_proximity_feature SOURCES testFeatureProximityArray.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_stability SOURCES testProximityStability.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_noalloc SOURCES testServoNoAlloc.cpp LIBS proximity)
+if(VPPROX_SANITIZE)
+  target_compile_definitions(test_proximity_noalloc PRIVATE VPPROX_NO_MALLOC_HOOK)  # ASan owns malloc
+endif()

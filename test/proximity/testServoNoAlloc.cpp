@@ -14,10 +14,16 @@
 
 // ViSP's vpArray2D allocates with malloc/realloc, operator new ends in malloc: count the glibc
 // malloc family itself (forwarding to glibc's __libc_* entry points).
+// Under AddressSanitizer the malloc family belongs to the sanitizer's runtime: the hook is then
+// compiled out (VPPROX_NO_MALLOC_HOOK, set by CMake) and the tests report themselves skipped.
 namespace
 {
 std::atomic<long> g_allocs{0};
 }
+#ifdef VPPROX_NO_MALLOC_HOOK
+#define VPPROX_REQUIRE_MALLOC_HOOK() GTEST_SKIP() << "malloc counting hook disabled under sanitizers"
+#else
+#define VPPROX_REQUIRE_MALLOC_HOOK() (void)0
 extern "C" {
 void *__libc_malloc(std::size_t);
 void *__libc_calloc(std::size_t, std::size_t);
@@ -38,11 +44,13 @@ void *realloc(void *p, std::size_t n)
   return __libc_realloc(p, n);
 }
 }
+#endif
 
 using namespace vpprox_test;
 
 TEST(ServoNoAlloc, CountingAllocatorWorks)
 {
+  VPPROX_REQUIRE_MALLOC_HOOK();
   const long before = g_allocs;
   vpColVector v(6);
   EXPECT_GT(g_allocs - before, 0);  // the counter sees vpColVector's allocation (malloc)
@@ -53,6 +61,7 @@ TEST(ServoNoAlloc, CountingAllocatorWorks)
 
 TEST(ServoNoAlloc, ControlStepDoesNotAllocate)
 {
+  VPPROX_REQUIRE_MALLOC_HOOK();
   for (const auto &a : {vpProximityArray::paperMinimal(), vpProximityArray::paperRedundant()})
     for (auto law : {vpServoProximity::CLASSICAL_PSEUDO_INVERSE, vpServoProximity::NEW_GENERALIZED_INVERSE})
       for (auto at : {vpServoProximity::CURRENT, vpServoProximity::DESIRED})
@@ -82,6 +91,7 @@ TEST(ServoNoAlloc, ControlStepDoesNotAllocate)
 
 TEST(ServoNoAlloc, ReportStepTime)
 {
+  VPPROX_REQUIRE_MALLOC_HOOK();
   // Informative timing (not a benchmark; bench/ does that): mean time of one control step.
   const vpProximityArray a = vpProximityArray::paperRedundant();
   vpServoProximity task(a);
