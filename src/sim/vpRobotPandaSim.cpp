@@ -110,6 +110,10 @@ public:
   }
 };
 
+// Group of the validation rays of castRay(..., seeRobot = true) only: the arm's colliders accept
+// it whether or not they collide with the target (sensor rays, kRay, still never see the arm).
+constexpr int kValidationRay = 1 << 11;
+
 void checkFinite(const vpColVector &v, unsigned size, const std::string &what)
 {
   if (v.size() != size)
@@ -288,7 +292,7 @@ void vpRobotPandaSim::Impl::build()
   world->addMultiBody(mb.get());
 
   // Colliders: capsules per link in the link's Bullet (COM) frame.
-  const int robotMask = params.robotTargetContact ? vpSimCollision::kTarget : 0;
+  const int robotMask = (params.robotTargetContact ? vpSimCollision::kTarget : 0) | kValidationRay;
   for (int link = 0; link <= 7; ++link) {
     auto compound = std::make_unique<btCompoundShape>();
     for (const vpPandaCapsule &c : d.capsules) {
@@ -735,8 +739,8 @@ std::optional<double> vpRobotPandaSim::castRay(const double *o, const double *u,
   cb.m_collisionFilterGroup = vpSimCollision::kRay;
   cb.m_collisionFilterMask = vpSimCollision::kTarget;
   if (seeRobot) {
-    // validation only: a ray group that the arm accepts
-    cb.m_collisionFilterGroup = vpSimCollision::kRay | vpSimCollision::kTarget;
+    // validation only: a ray group that the arm accepts (and the target, through kRay)
+    cb.m_collisionFilterGroup = vpSimCollision::kRay | kValidationRay;
     cb.m_collisionFilterMask = vpSimCollision::kTarget | vpSimCollision::kRobot;
     m_impl->world->updateAabbs();
   }
