@@ -190,8 +190,10 @@ scene:
 #                        Rx(-90) gives y_E = -z_flange, so the sensors (alpha 250-290 deg, i.e.
 #                        along -y_E) look along the flange axis z, and z_E (ring axis) = y_flange
 #   physics_dt_s:        physics step (s), in (0, 0.01]; 1 ms (FrankaSim: 1-3 ms)
-#   solver_iterations:   constraint solver iterations per physics step, integer in [1, 1000]
-#                        (50: joint velocity tracking error ~1e-7 rad/s at 1 ms, reference doc)
+#   solver_iterations:   iterations of the projected Gauss-Seidel solver that Bullet falls back to
+#                        when the direct MLCP (Dantzig) solver, the simulator's default, fails on a
+#                        step (rare without contact), integer in [1, 1000]; 50: 2.5e-7 rad/s
+#                        velocity-tracking error at 1 ms (test_sim_robot)
 # ---------------------------------------------------------------------------------------------
 robot:
   model_file: data/panda.yaml

@@ -301,8 +301,9 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
     // 6. Collision of the arm with the board (the simulated contact dynamics are off by default:
     //    touching the target is a fault of the run, not part of the task).
     robot.fillSnapshot(collisionSnap);
-    if (const int c = vpCapsuleTouchingBoard(collisionSnap, tMf, scene.targetWidth(), scene.targetHeight()); c >= 0) {
-      stop(vpRunStatus::Collision, "capsule of link " + std::to_string(collisionSnap.capsules[c].link) +
+    if (const int hit = vpCapsuleTouchingBoard(collisionSnap, tMf, scene.targetWidth(), scene.targetHeight());
+        hit >= 0) {
+      stop(vpRunStatus::Collision, "capsule of link " + std::to_string(collisionSnap.capsules[hit].link) +
                                        " touches the target board at t = " + std::to_string(t) + " s");
       break;
     }
