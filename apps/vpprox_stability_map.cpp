@@ -115,7 +115,11 @@ int main(int argc, char **argv)
                         classical ? "classical" : "new", p.name, c, l);
           f << buf;
         }
-        auto deg = [](double x) { return std::isnan(x) ? std::string("never (in range)") : std::to_string(x) + " deg"; };
+        auto deg = [](double x) {
+          char b[32];
+          std::snprintf(b, sizeof(b), "%.1f deg", x);
+          return std::isnan(x) ? std::string("never (in range)") : std::string(b);
+        };
         std::printf("%-9s %-9s %-7s: theta sweep: criterion <= 0 from %s, lambda_m <= 0 from %s\n", a.name.c_str(),
                     classical ? "classical" : "new", p.name, deg(firstNegative).c_str(),
                     deg(firstLambdaNegative).c_str());

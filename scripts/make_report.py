@@ -13,6 +13,7 @@ import os
 import sys
 
 ARRAYS = ("minimal", "redundant")
+NOISE_M = 0.005  # sensors.noise_amplitude_m of config/paper.yaml (Section IV)
 LAWS = ("classical", "new")
 CLAIMS = {
     1: ("Perfect model", "All four runs converge with a perfect exponential decrease of the task; closed-loop "
@@ -95,6 +96,9 @@ def main():
             okc = all(c > 0 for c in crit.values()) and len(crit) == 4
             verdicts.append(("criterion > 0 all along in all four runs", okc))
         if case == 1:
+            worst = min(crit.values()) if crit else math.nan
+            verdicts.append((f"closed loop M close to I: criterion >= 0.95 all along in all four runs (lowest "
+                             f"{fmt(worst)}; not exactly 1 because the law uses the noisy readings)", worst >= 0.95))
             for arr in ARRAYS:
                 for law in LAWS:
                     d = runs.get((case, arr, law))
@@ -118,13 +122,17 @@ def main():
                 n = min(len(a["t"]), len(b["t"]))
                 diff = max(max(abs(a[f"e_true_{i}"][k] - b[f"e_true_{i}"][k]) for i in (1, 2, 3)) for k in range(n))
                 e0 = max(abs(a[f"e_true_{i}"][0]) for i in (1, 2, 3))
-                verdicts.append((f"{arr}: classical and new task errors identical up to noise (max difference "
-                                 f"{1e3 * diff:.3g} mm, |e(0)|_inf {1e3 * e0:.3g} mm)", diff < 0.1 * e0))
+                verdicts.append((f"{arr}: classical and new noise-free task errors identical up to noise while both "
+                                 f"run (max difference {1e3 * diff:.3g} mm < the 5 mm noise amplitude; "
+                                 f"|e(0)|_inf {1e3 * e0:.3g} mm)", diff < NOISE_M))
         if case == 4:
             for arr in ARRAYS:
                 c, n = sts.get((arr, "classical")), sts.get((arr, "new"))
-                verdicts.append((f"{arr}: classical law fails (status {c}, min criterion "
-                                 f"{fmt(crit.get((arr, 'classical')))})", c is not None and c != "converged"))
+                cc = crit.get((arr, "classical"), math.nan)
+                verdicts.append((f"{arr}: classical law, stability criterion violated (min criterion {fmt(cc)})",
+                                 cc < 0))
+                verdicts.append((f"{arr}: classical law does not converge within the run (status {c})",
+                                 c is not None and c != "converged"))
                 verdicts.append((f"{arr}: new law converges (status {n}, min criterion "
                                  f"{fmt(crit.get((arr, 'new')))})", n == "converged"))
         out.append("**Measured against the claim:**")
