@@ -330,14 +330,16 @@ namespace
 // Part 2 summary: per physics step (1 kHz), 100 Hz pieces amortised over 10 physics steps.
 void printSimSummary(const RatioReporter &rep)
 {
-  const std::string bare = "BM_BareBulletStep_MLCP/10", joint = "BM_SimStep_JointCommand/50",
-                    cart = "BM_SimStep_CartesianCommand/50", loop = "BM_ClosedLoopStep/redundant:0/contact:1",
-                    loopNoContact = "BM_ClosedLoopStep/redundant:0/contact:0";
+  // The baseline is the bare step with the simulator's default solver (MLCP, PGS fallback 50).
+  const std::string bare = "BM_BareBulletStep_MLCP/50", joint = "BM_SimStep_JointCommand",
+                    cart = "BM_SimStep_CartesianCommand", loop = "BM_ClosedLoopStep/redundant:0/contact:0",
+                    loopContact = "BM_ClosedLoopStep/redundant:0/contact:1";
   const char *pieces[][2] = {{"BM_SimSensorsSampleNow/redundant:0", "ray casts (sampleNow, 3 rays)"},
                              {"BM_SimSensorsRead/redundant:0", "sensors.read (rays + noise + queue)"},
                              {"BM_SimTargetNormal", "n_T from getTargetPlaneInE"},
                              {"BM_SimControlAndStability/redundant:0", "control law + stability criterion"},
-                             {"BM_SimLogRow", "CSV row (assembly + %.17g + fflush)"}};
+                             {"BM_SimCollisionCheck", "collision check (snapshot + capsules/board)"},
+                             {"BM_SimLogRow", "CSV row (assembly + to_chars + fflush)"}};
   if (!rep.has(bare)) return;
   const double b = rep.seconds(bare);
   std::printf("\n---- closed loop, per 1 kHz physics step (CPU time; default settings: direct MLCP solver) ----\n");
@@ -348,23 +350,29 @@ void printSimSummary(const RatioReporter &rep)
   if (rep.has(joint)) line("robot.step() - bare step (joint command)", rep.seconds(joint) - b);
   if (rep.has(joint) && rep.has(cart))
     line("robot.step() Cartesian - joint command", rep.seconds(cart) - rep.seconds(joint));
-  if (rep.has("BM_CartesianToJoint")) line("Cartesian-to-joint conversion (alone)", rep.seconds("BM_CartesianToJoint"));
   for (const auto &p : pieces)
     if (rep.has(p[0])) {
       const std::string label = std::string(p[1]) + " / 10";
       line(label.c_str(), rep.seconds(p[0]) / 10.0);
     }
-  if (rep.has(loop)) {
+  if (rep.has(loop)) {  // the default: arm-board contact dynamics off, as vpRobotPandaSimParams
     const double w = rep.seconds(loop) / 10.0;
-    std::printf("%-48s %9.2f us\n", "whole closed-loop step (measured)", w * 1e6);
+    std::printf("%-48s %9.2f us\n", "whole closed-loop step, contact off (measured)", w * 1e6);
     std::printf("ratio whole step / bare Bullet step               = %8.2f   overhead %.0f %% (target <= 15 %%: %s)\n",
                 w / b, 100.0 * (w - b) / b, (w - b) / b <= 0.15 ? "met" : "MISSED");
+    if (rep.has(loopContact)) {
+      const double wc = rep.seconds(loopContact) / 10.0;
+      std::printf("ratio whole step (arm-board contact on) / bare     = %8.2f   overhead %.0f %%\n", wc / b,
+                  100.0 * (wc - b) / b);
+      line("arm-board contact (loop with - without)", wc - w);
+    }
   }
-  if (rep.has(loopNoContact)) {
-    const double w = rep.seconds(loopNoContact) / 10.0;
-    std::printf("ratio whole step (arm-board contact off) / bare    = %8.2f   overhead %.0f %%\n", w / b,
-                100.0 * (w - b) / b);
-    if (rep.has(loop)) line("arm-board contact (loop with - without)", rep.seconds(loop) / 10.0 - w);
+  if (rep.has("BM_RunCase/case:1/iterations:2")) {  // the real runner: per physics step, setup included
+    const std::string name = "BM_RunCase/case:1/iterations:2";
+    const double w = rep.seconds(name) / (rep.simulated(name) * 1000.0);
+    std::printf("%-48s %9.2f us\n", "runCase case 1, per physics step (setup incl.)", w * 1e6);
+    std::printf("ratio runCase step / bare Bullet step             = %8.2f   overhead %.0f %% (target <= 15 %%: %s)\n",
+                w / b, 100.0 * (w - b) / b, (w - b) / b <= 0.15 ? "met" : "MISSED");
   }
   for (int red = 0; red < 2; ++red) {
     const std::string name = std::string("BM_ClosedLoop10s/redundant:") + (red ? "1" : "0") + "/iterations:3";
@@ -388,10 +396,9 @@ void printSimSummary(const RatioReporter &rep)
       std::printf("bare step, %2d iterations: %.2f us with limit constraints, %.2f us without\n", it,
                   rep.seconds(a) * 1e6, rep.seconds(n) * 1e6);
   }
-  if (rep.has("BM_BareBulletStep_MLCP/10"))
+  if (rep.has(bare))
     std::printf("bare step, direct MLCP (Dantzig) solver: %.2f us (%.2f x the 50-iteration PGS step)\n",
-                rep.seconds("BM_BareBulletStep_MLCP/10") * 1e6,
-                rep.has("BM_BareBulletStep/50") ? rep.seconds("BM_BareBulletStep_MLCP/10") / rep.seconds("BM_BareBulletStep/50") : 0.0);
+                rep.seconds(bare) * 1e6, rep.has("BM_BareBulletStep/50") ? rep.seconds(bare) / rep.seconds("BM_BareBulletStep/50") : 0.0);
 }
 #endif
 

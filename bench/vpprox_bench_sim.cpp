@@ -12,8 +12,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <visp3/core/vpRotationMatrix.h>
@@ -81,7 +79,12 @@ struct Scene {
     eRt[2][0] = 0.0; eRt[2][1] = -1.0; eRt[2][2] = 0.0;
     const vpRotationMatrix tilt(vpRxyzVector(vpMath::rad(8.0), 0.0, 0.0));
     const vpHomogeneousMatrix eMt(vpTranslationVector(0.0, -0.22, 0.0), tilt * eRt);
-    robot.setTarget(robot.get_fMe() * eMt, 0.8, 0.8);
+    const vpHomogeneousMatrix fMt = robot.get_fMe() * eMt;
+    robot.setTarget(fMt, 0.8, 0.8);
+    // The bench board is close enough to the hand that a capsule touches it (the runner would stop
+    // the run there). The collision check is timed against the same board pushed 1 m back along
+    // its normal, so that it scans every capsule and finds none: the runner's usual case.
+    tMfCheck = vpHomogeneousMatrix(vpTranslationVector(0.0, 0.0, 1.0), vpRotationMatrix()) * fMt.inverse();
     if (!sensors.read(robot) || !sensors.read(robot)->allHit())
       throw std::runtime_error("bench scene: a sensor does not see the target");
     deltaStarK.resize(static_cast<Eigen::Index>(array.size()));
@@ -101,6 +104,7 @@ struct Scene {
   vpSimProximitySensors sensors;
   vpServoProximity task;
   K::VecN deltaStarK;
+  vpHomogeneousMatrix tMfCheck;  // F_f in the frame of the board used by the collision check
 };
 
 // ---- the pieces of one control step of the runner, as functions shared by the benchmarks ----
@@ -112,6 +116,7 @@ struct ControlScratch {
   K::Gershgorin gersh;
   K::Vec3 eTrue;
   double row[3 * 16 + 64];
+  vpSceneSnapshot snap;
   explicit ControlScratch(unsigned n) : delta(n), deltaTrue(n), deltaTrueK(n) {}
 };
 
@@ -144,6 +149,14 @@ void stabilityCriterion(Scene &s, ControlScratch &c)
   K::gershgorin(M, c.gersh);
   K::taskError(s.array.geometry(), c.deltaTrueK, s.deltaStarK, c.eTrue);
 }
+#ifdef VPPROX_BENCH_RUNCASE
+// Step 6 of the runner: the arm's capsules against the board (geometric, vpCapsuleTouchingBoard).
+int collisionCheck(Scene &s, ControlScratch &c)
+{
+  s.robot.fillSnapshot(c.snap);
+  return vpCapsuleTouchingBoard(c.snap, s.tMfCheck, 0.8, 0.8);
+}
+#endif
 void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
 {
   // the runner's row: t, e, e_true, v, delta, delta_true, n_T, n^_T, criterion, lambda_min, q, t_E, theta u
@@ -196,17 +209,20 @@ void BM_BareBulletStep(benchmark::State &s) { bareStep(s, true); }
 void BM_BareBulletStep_NoLimitConstraints(benchmark::State &s) { bareStep(s, false); }
 BENCHMARK(BM_BareBulletStep)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BareBulletStep_NoLimitConstraints)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
-// A possible replacement of the 50 Gauss-Seidel sweeps: Bullet's direct MLCP (Dantzig) solver
-// (the argument is the PGS fallback's iteration count). Accuracy: vpproxBenchSimCheck().
+// The simulator's default solver: Bullet's direct MLCP (Dantzig) solver. The argument is only the
+// iteration count of its PGS fallback (50, as vpRobotPandaSimParams). Accuracy: vpproxBenchSimCheck().
+// The PGS rows above (10/30/50 iterations) are kept for the history (the former default was PGS 50).
 void BM_BareBulletStep_MLCP(benchmark::State &s) { bareStep(s, true, vpBareSolver::MLCP_Dantzig); }
-BENCHMARK(BM_BareBulletStep_MLCP)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareBulletStep_MLCP)->Arg(50)->Unit(benchmark::kMicrosecond);
 
 // robot.step() with a joint-velocity command: Bullet + the simulator's wrapper + the target board
 // in the broadphase. Arm-board contact is off here (the motion of this benchmark is not the loop's,
 // so contact pairs would differ); its cost is measured in the closed loop (contact:1 vs contact:0).
+// Default solver settings (MLCP, PGS fallback 50): the arguments /10 /30 /50 of older versions only
+// set the fallback's iteration count and are gone.
 void BM_SimStep_JointCommand(benchmark::State &state)
 {
-  Scene s(false, static_cast<int>(state.range(0)), false);
+  Scene s(false, vpRobotPandaSimParams().solverIterations, false);
   vpColVector qd(7);
   long n = 0;
   for (auto _ : state) {
@@ -218,13 +234,15 @@ void BM_SimStep_JointCommand(benchmark::State &state)
     s.robot.step();
   }
 }
-BENCHMARK(BM_SimStep_JointCommand)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimStep_JointCommand)->Unit(benchmark::kMicrosecond);
 
-// robot.step() with a twist of F_E: adds the Cartesian-to-joint conversion (FK, Jacobian,
-// sigma_min by a 6x6 eigen-solve, LDLT solve) at every physics step.
+// robot.step() with a twist of F_E: adds the simulator's Cartesian-to-joint conversion at every
+// physics step (FK, Jacobian, a 6x6 Cholesky test that sigma_min is clear of the damping
+// threshold, LDLT solve; the 6x6 eigen-solve only near a singularity, not reached here).
+// Cartesian minus joint command = the conversion as the simulator does it (no copy of its code).
 void BM_SimStep_CartesianCommand(benchmark::State &state)
 {
-  Scene s(false, static_cast<int>(state.range(0)), false);
+  Scene s(false, vpRobotPandaSimParams().solverIterations, false);
   vpColVector v(6, 0.0);
   long n = 0;
   for (auto _ : state) {
@@ -238,44 +256,8 @@ void BM_SimStep_CartesianCommand(benchmark::State &state)
     s.robot.step();
   }
 }
-BENCHMARK(BM_SimStep_CartesianCommand)->Arg(10)->Arg(30)->Arg(50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimStep_CartesianCommand)->Unit(benchmark::kMicrosecond);
 
-// The Cartesian-to-joint conversion of robot.step() alone, as src/sim/vpRobotPandaSim.cpp does it
-// at every physics step (FK, Jacobian of F_E, sigma_min by a 6x6 symmetric eigen-solve, DLS
-// solve by LDLT): the difference of two noisy Bullet timings cannot resolve ~1 us.
-void BM_CartesianToJoint(benchmark::State &state)
-{
-  using Mat67 = Eigen::Matrix<double, 6, 7>;
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  using Vec7 = Eigen::Matrix<double, 7, 1>;
-  const vpColVector q = q0();
-  const Eigen::Vector3d flTe(0.0, 0.0, 0.05);
-  const Eigen::Matrix3d flRe = Eigen::AngleAxisd(vpMath::rad(-90.0), Eigen::Vector3d::UnitX()).toRotationMatrix();
-  vpPandaPoses poses;
-  Mat67 J;
-  Vec6 tw;
-  tw << 0.02, -0.02, 0.0, 0.0, 0.0, 0.05;
-  double qq[7];
-  for (int i = 0; i < 7; ++i) qq[i] = q[static_cast<unsigned>(i)];
-  long n = 0;
-  for (auto _ : state) {
-    qq[0] = q[0] + 1e-4 * static_cast<double>(n++ % 100);  // not the same input every time
-    model().computePoses(qq, poses);
-    const Eigen::Vector3d fPe = poses.t[8] + poses.R[8] * flTe;
-    vpPandaModel::computeJacobian(poses, fPe, J);
-    const Eigen::Matrix3d fRe = poses.R[8] * flRe;
-    Vec6 fv;
-    fv.head<3>() = fRe * tw.head<3>();
-    fv.tail<3>() = fRe * tw.tail<3>();
-    const Mat6 A = J * J.transpose();
-    const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);
-    benchmark::DoNotOptimize(lmin);
-    const Vec7 targets = J.transpose() * A.ldlt().solve(fv);
-    benchmark::DoNotOptimize(targets.data());
-  }
-}
-BENCHMARK(BM_CartesianToJoint)->Unit(benchmark::kMicrosecond);
 
 // ---------------------------------------------------------------- 100 Hz pieces (per call)
 // sensors.read(robot): one rayTest per sensor + noise + queue. It samples only when the simulated
@@ -289,7 +271,7 @@ void BM_SimSensorsRead(benchmark::State &state)
     s.robot.step();
     state.ResumeTiming();
     if (!readSensors(s, c)) {
-      state.SkipWithError("target lost");
+      state.SkipWithError("target lost or arm touches the board");
       break;
     }
     benchmark::DoNotOptimize(c.delta.data);
@@ -351,8 +333,24 @@ void BM_SimLogRow(benchmark::State &state)
 }
 BENCHMARK(BM_SimLogRow)->Unit(benchmark::kMicrosecond);
 
+#ifdef VPPROX_BENCH_RUNCASE
+// The runner's per-control-step collision check: robot.fillSnapshot + vpCapsuleTouchingBoard.
+void BM_SimCollisionCheck(benchmark::State &state)
+{
+  Scene s(false);
+  ControlScratch c(s.array.size());
+  if (collisionCheck(s, c) >= 0) {
+    state.SkipWithError("collision check: a capsule touches the pushed-back board");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(collisionCheck(s, c));
+}
+BENCHMARK(BM_SimCollisionCheck)->Unit(benchmark::kMicrosecond);
+#endif
+
 // ---------------------------------------------------------------- the whole loop
-/*! One control period of the runner: sensors, normal, law, criterion, log, then 10 physics steps. */
+/*! One control period of the runner: sensors, normal, law, criterion, log, collision check (when
+    the casestudy library has it), then 10 physics steps. */
 bool controlPeriod(Scene &s, ControlScratch &c, vpCsvLog &log)
 {
   if (!readSensors(s, c)) return false;
@@ -360,6 +358,9 @@ bool controlPeriod(Scene &s, ControlScratch &c, vpCsvLog &log)
   control(s, c);
   stabilityCriterion(s, c);
   logRow(s, c, log, s.robot.getTime());
+#ifdef VPPROX_BENCH_RUNCASE
+  if (collisionCheck(s, c) >= 0) return false;  // never with tMfCheck; keeps the call observable
+#endif
   s.robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, c.v);
   for (int k = 0; k < kPhysicsPerControl; ++k) s.robot.step();
   return true;
@@ -374,7 +375,7 @@ void BM_ClosedLoopStep(benchmark::State &state)
   log.open("/dev/null", vpCsvLog::runColumns(static_cast<int>(s.array.size())));
   for (auto _ : state)
     if (!controlPeriod(s, c, log)) {
-      state.SkipWithError("target lost");
+      state.SkipWithError("target lost or arm touches the board");
       break;
     }
   state.SetItemsProcessed(state.iterations() * kPhysicsPerControl);
@@ -393,7 +394,7 @@ void BM_ClosedLoop10s(benchmark::State &state)
     state.ResumeTiming();
     for (int k = 0; k < 1000; ++k)
       if (!controlPeriod(*s, c, log)) {
-        state.SkipWithError("target lost");
+        state.SkipWithError("target lost or arm touches the board");
         break;
       }
     state.PauseTiming();
