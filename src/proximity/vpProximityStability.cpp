@@ -185,26 +185,32 @@ vpStabilityResult withIntervals(const K::Mat3 &M, const K::Vec3 &O, const K::Vec
 }
 }  // namespace
 
-vpMatrix vpProximityStability::closedLoopClassical(const vpProximityModel &trueModel,
-                                                   const vpProximityModel &estimated)
+namespace
+{
+// M_p and M_n of eq. (28)-(29) for one pair of models; a degenerate estimated model throws with
+// the caller's name.
+void closedLoops(const vpProximityModel &trueModel, const vpProximityModel &estimated, const char *caller, K::Mat3 &Mp,
+                 K::Mat3 &Mn)
 {
   const K::Reduced t = reduceModel(trueModel, "vpProximityStability (true model)");
   const K::Reduced e = reduceModel(estimated, "vpProximityStability (estimated model)");
+  if (K::closedLoop(t, e, Mp, Mn) != K::Status::Ok)
+    estimatedL(e, (std::string(caller) + " (estimated model)").c_str(), estimated.array.geometry());
+}
+}  // namespace
+
+vpMatrix vpProximityStability::closedLoopClassical(const vpProximityModel &trueModel,
+                                                   const vpProximityModel &estimated)
+{
   K::Mat3 Mp, Mn;
-  const K::Status st = K::closedLoop(t, e, Mp, Mn);
-  if (st != K::Status::Ok)
-    estimatedL(e, "vpProximityStability::closedLoopClassical (estimated model)", estimated.array.geometry());
+  closedLoops(trueModel, estimated, "vpProximityStability::closedLoopClassical", Mp, Mn);
   return toVp(Mp);
 }
 
 vpMatrix vpProximityStability::closedLoopNew(const vpProximityModel &trueModel, const vpProximityModel &estimated)
 {
-  const K::Reduced t = reduceModel(trueModel, "vpProximityStability (true model)");
-  const K::Reduced e = reduceModel(estimated, "vpProximityStability (estimated model)");
   K::Mat3 Mp, Mn;
-  const K::Status st = K::closedLoop(t, e, Mp, Mn);
-  if (st != K::Status::Ok)
-    estimatedL(e, "vpProximityStability::closedLoopNew (estimated model)", estimated.array.geometry());
+  closedLoops(trueModel, estimated, "vpProximityStability::closedLoopNew", Mp, Mn);
   return toVp(Mn);
 }
 

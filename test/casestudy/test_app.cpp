@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "vpTestTempDir.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -38,29 +40,9 @@ std::string readBytes(const fs::path &path)
   return ss.str();
 }
 
-// A fresh directory for one test, under the build directory (unique per process); removed at the
-// end of the test unless it failed (then kept for inspection).
-class TempDir
-{
-public:
-  explicit TempDir(const std::string &name)
-      : m_path(fs::path(VPPROX_BINARY_DIR) / "test-tmp" / ("app-" + name + "-" + std::to_string(::getpid())))
-  {
-    fs::remove_all(m_path);
-    fs::create_directories(m_path);
-  }
-  ~TempDir()
-  {
-    std::error_code ec;
-    if (!::testing::Test::HasFailure()) fs::remove_all(m_path, ec);
-  }
-  TempDir(const TempDir &) = delete;
-  TempDir &operator=(const TempDir &) = delete;
-  operator const fs::path &() const { return m_path; }
-  fs::path operator/(const fs::path &p) const { return m_path / p; }
-
-private:
-  fs::path m_path;
+// TempDir of test/common/vpTestTempDir.h, named after this binary.
+struct TempDir : vpprox_test::TempDir {
+  explicit TempDir(const std::string &name) : vpprox_test::TempDir("app", name) {}
 };
 
 // Runs the executable with \p args (already shell-quoted where needed), stdout/stderr captured in

@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include "vpTestTempDir.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -104,29 +106,9 @@ std::size_t countLines(const std::string &path)
   return static_cast<std::size_t>(std::count(b.begin(), b.end(), '\n'));
 }
 
-// A fresh directory for one test, under the build directory (unique per process); removed at the
-// end of the test unless it failed (then kept for inspection).
-class TempDir
-{
-public:
-  explicit TempDir(const std::string &name)
-      : m_path(fs::path(VPPROX_BINARY_DIR) / "test-tmp" / ("runner-" + name + "-" + std::to_string(::getpid())))
-  {
-    fs::remove_all(m_path);
-    fs::create_directories(m_path);
-  }
-  ~TempDir()
-  {
-    std::error_code ec;
-    if (!::testing::Test::HasFailure()) fs::remove_all(m_path, ec);
-  }
-  TempDir(const TempDir &) = delete;
-  TempDir &operator=(const TempDir &) = delete;
-  operator const fs::path &() const { return m_path; }
-  fs::path operator/(const fs::path &p) const { return m_path / p; }
-
-private:
-  fs::path m_path;
+// TempDir of test/common/vpTestTempDir.h, named after this binary.
+struct TempDir : vpprox_test::TempDir {
+  explicit TempDir(const std::string &name) : vpprox_test::TempDir("runner", name) {}
 };
 
 vpCaseConfig paper(const std::vector<std::string> &sets = {})
