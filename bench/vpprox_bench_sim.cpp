@@ -66,7 +66,7 @@ const double kQdot[7] = {0.10, -0.08, 0.06, 0.10, -0.12, 0.10, 0.15};
     so that the loop has something to correct. */
 struct Scene {
   explicit Scene(bool redundant, int solverIterations = vpRobotPandaSimParams().solverIterations,
-                 bool contact = true)
+                 bool contact = vpRobotPandaSimParams().robotTargetContact)  // the simulator's default (off)
     : array(redundant ? vpProximityArray::paperRedundant() : vpProximityArray::paperMinimal()),
       robot(model(), paramsWith(solverIterations, contact)), sensors(array), task(vpprox_bench::makeOurTask(array))
   {
