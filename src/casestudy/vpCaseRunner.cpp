@@ -145,6 +145,8 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
   vpSceneRenderer renderer;
   std::unique_ptr<vpSceneVideoWriter> video;
   vpSceneSnapshot snap, collisionSnap;
+  vpSimProximityScan truthScan;
+  const vpPlane fPlane = robot.getTargetPlane();
   const vpHomogeneousMatrix tMf = scene.fMt().inverse();
   auto snapshot = [&] {
     robot.fillSnapshot(snap);  // arm, target, F_E (clears the rays)
@@ -198,7 +200,11 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
       }
       continue;
     }
-    const vpSimProximityScan truth = sensors.sampleNow(robot);
+    // The truth at this instant: the scan's own noise-free readings when it was sampled now (no
+    // latency, sample due), else a fresh noise-free cast (same rays, same pose: same numbers).
+    const bool scanIsNow = std::fabs(scan->sampleTime - robot.getTime()) < 1e-9;
+    if (!scanIsNow) truthScan = sensors.sampleNow(robot);
+    const vpSimProximityScan &truth = scanIsNow ? *scan : truthScan;
     for (unsigned int i = 0; i < N && !stopped; ++i) {
       const vpSimRangeStatus st = scan->readings[i].status != vpSimRangeStatus::Hit ? scan->readings[i].status
                                                                                     : truth.readings[i].status;
@@ -218,10 +224,9 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
       break;
     }
     // 2. True normal in F_E (toward the sensors) and its estimate n^_T = R_z(theta) n_T.
-    const vpPlane ePlane = robot.getTargetPlaneInE();
-    nT[0] = ePlane.getA();
-    nT[1] = ePlane.getB();
-    nT[2] = ePlane.getC();
+    //    The board's plane n_0 . x + D_0 = 0 in F_0 is fixed; in F_E its normal is fRe^T n_0.
+    const vpHomogeneousMatrix fMe = robot.get_fMe();
+    for (int r = 0; r < 3; ++r) nT[r] = fMe[0][r] * fPlane.getA() + fMe[1][r] * fPlane.getB() + fMe[2][r] * fPlane.getC();
     for (int r = 0; r < 3; ++r) nHat[r] = Rz_theta[r][0] * nT[0] + Rz_theta[r][1] * nT[1] + Rz_theta[r][2] * nT[2];
 
     // 3. Control law (eq. 12 or 20) on the estimated model with the measured readings.
@@ -261,7 +266,6 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
 
     // 5. Log the row.
     robot.getPosition(vpRobot::JOINT_STATE, q);
-    const vpHomogeneousMatrix fMe = robot.get_fMe();
     const vpThetaUVector tu(fMe);
     const K::Vec3 &e = task.e();
     int c = 0;
