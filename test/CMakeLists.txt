@@ -1,15 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# Helper: one GoogleTest executable registered with ctest (each TEST a ctest case).
+# Helper: one GoogleTest executable registered with ctest (each TEST a ctest case), with a
+# per-test TIMEOUT (seconds, default 600).
 function(vpprox_add_gtest name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test/common)
   target_compile_definitions(${name} PRIVATE VPPROX_DATA_DIR="${VPPROX_DATA_DIR}" VPPROX_CONFIG_DIR="${VPPROX_CONFIG_DIR}"
                                              VPPROX_BINARY_DIR="${PROJECT_BINARY_DIR}" VPPROX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   vpprox_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
 endfunction()
 add_subdirectory(proximity)
 add_subdirectory(sim)
