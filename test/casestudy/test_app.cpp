@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "vpTestCsv.h"
 #include "vpTestTempDir.h"
 
 #include <opencv2/core.hpp>
@@ -60,15 +61,6 @@ AppRun runApp(const std::string &args, const fs::path &dir)
   return r;
 }
 
-std::vector<std::string> split(const std::string &line)
-{
-  std::vector<std::string> f;
-  std::string cur;
-  std::istringstream ss(line);
-  while (std::getline(ss, cur, ',')) f.push_back(cur);
-  if (!line.empty() && line.back() == ',') f.push_back("");
-  return f;
-}
 
 // A CSV as header + rows of strings.
 struct Table {
@@ -87,8 +79,8 @@ Table readTable(const fs::path &path)
   Table t;
   std::ifstream in(path);
   std::string line;
-  if (std::getline(in, line)) t.header = split(line);
-  while (std::getline(in, line)) t.rows.push_back(split(line));
+  if (std::getline(in, line)) t.header = vpprox_test::splitCsvLine(line);
+  while (std::getline(in, line)) t.rows.push_back(vpprox_test::splitCsvLine(line));
   return t;
 }
 

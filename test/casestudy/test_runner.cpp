@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "vpTestCsv.h"
 #include "vpTestTempDir.h"
 
 #include <yaml-cpp/yaml.h>
@@ -52,15 +53,6 @@ struct Csv {
   double at(std::size_t r, const std::string &name) const { return rows.at(r).at(static_cast<std::size_t>(col(name))); }
 };
 
-std::vector<std::string> splitLine(const std::string &line)
-{
-  std::vector<std::string> f;
-  std::string cur;
-  std::istringstream ss(line);
-  while (std::getline(ss, cur, ',')) f.push_back(cur);
-  if (!line.empty() && line.back() == ',') f.push_back("");
-  return f;
-}
 
 // Reads \p path; a field that is not a complete number fails the calling test (ADD_FAILURE).
 Csv readCsv(const std::string &path)
@@ -70,11 +62,11 @@ Csv readCsv(const std::string &path)
   EXPECT_TRUE(in.good()) << "cannot open " << path;
   std::string line;
   if (!std::getline(in, line)) return c;
-  c.header = splitLine(line);
+  c.header = vpprox_test::splitCsvLine(line);
   int lineNo = 1;
   while (std::getline(in, line)) {
     ++lineNo;
-    const std::vector<std::string> f = splitLine(line);
+    const std::vector<std::string> f = vpprox_test::splitCsvLine(line);
     c.widths.push_back(f.size());
     std::vector<double> row;
     for (const std::string &s : f) {
@@ -270,7 +262,7 @@ TEST(CaseRunnerCsv, SummaryColumnsAndRows)
   std::getline(in, line);
   for (const vpRunResult &r : results) {
     ASSERT_TRUE(std::getline(in, line));
-    const std::vector<std::string> f = splitLine(line);
+    const std::vector<std::string> f = vpprox_test::splitCsvLine(line);
     ASSERT_EQ(f.size(), 12u) << line << " (a comma in the message would break the row)";
     EXPECT_EQ(f[0], std::to_string(r.spec.caseId));
     EXPECT_EQ(f[1], r.spec.array);
