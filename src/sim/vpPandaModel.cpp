@@ -284,12 +284,18 @@ void vpPandaModel::computePoses(const double *q, vpPandaPoses &P) const
     const double ca = m_ca[i], sa = m_sa[i];
     const double cq = (i < 7) ? std::cos(q[i]) : 1.0;
     const double sq = (i < 7) ? std::sin(q[i]) : 0.0;
-    // Rx(alpha) Tx(a) Rz(q) Tz(d): R = Rx Rz, t = (a, 0, 0) + d * R.col(2)
-    Eigen::Matrix3d Rl;
-    Rl << cq, -sq, 0.0, ca * sq, ca * cq, -sa, sa * sq, sa * cq, ca;
-    const Eigen::Vector3d tl(dh.a, -sa * dh.d, ca * dh.d);
-    P.t[i + 1] = P.t[i] + P.R[i] * tl;
-    P.R[i + 1] = P.R[i] * Rl;
+    // Rx(alpha) Tx(a) Rz(q) Tz(d), column by column (no 3x3 product): the columns of R_i Rx(alpha)
+    // are x = R_i e_x, y = ca R_i e_y + sa R_i e_z, z = ca R_i e_z - sa R_i e_y; then Rz(q) turns
+    // x and y about z, and t_{i+1} = t_i + a x + d z.
+    const Eigen::Matrix3d &R = P.R[i];
+    const Eigen::Vector3d x = R.col(0);
+    const Eigen::Vector3d y = ca * R.col(1) + sa * R.col(2);
+    const Eigen::Vector3d z = ca * R.col(2) - sa * R.col(1);
+    P.t[i + 1] = P.t[i] + dh.a * x + dh.d * z;
+    Eigen::Matrix3d &Rn = P.R[i + 1];
+    Rn.col(0) = cq * x + sq * y;
+    Rn.col(1) = cq * y - sq * x;
+    Rn.col(2) = z;
   }
 }
 

@@ -24,6 +24,7 @@
 #include <visp_proximity/sim/vpSimException.h>
 
 #include "vpSimCollisionGroups.h"
+#include "vpSimLinalg6.h"
 
 namespace
 {
@@ -64,14 +65,22 @@ vpHomogeneousMatrix toVp(const btTransform &T)
   return M;
 }
 
-vpHomogeneousMatrix toVp(const Eigen::Matrix3d &R, const Eigen::Vector3d &t)
+// (R, t) into an existing matrix: no allocation.
+void fillVp(const Eigen::Matrix3d &R, const Eigen::Vector3d &t, vpHomogeneousMatrix &M)
 {
-  vpHomogeneousMatrix M;
   for (unsigned i = 0; i < 3; ++i) {
     for (unsigned j = 0; j < 3; ++j)
       M[i][j] = R(i, j);
     M[i][3] = t(i);
   }
+  M[3][0] = M[3][1] = M[3][2] = 0.0;
+  M[3][3] = 1.0;
+}
+
+vpHomogeneousMatrix toVp(const Eigen::Matrix3d &R, const Eigen::Vector3d &t)
+{
+  vpHomogeneousMatrix M;
+  fillVp(R, t, M);
   return M;
 }
 
@@ -346,9 +355,8 @@ void vpRobotPandaSim::Impl::computeTargets(const double *q, Vec7 &targets)
       fv.head<3>() = fRe * twistCommand.head<3>();
       fv.tail<3>() = fRe * twistCommand.tail<3>();
     }
-    Mat6 A;
+    Mat6 &A = lastA;  // kept for getSmallestSingularValue()
     A.noalias() = J * J.transpose();
-    lastA = A;
     converted = true;
     sigmaMin.reset();
     // sigma_min^2 = lambda_min(fJe fJe^T). The damping rule needs it only when sigma_min <
@@ -356,14 +364,18 @@ void vpRobotPandaSim::Impl::computeTargets(const double *q, Vec7 &targets)
     // factorization, it is positive definite, so lambda_min(A) > threshold^2 beyond any rounding
     // of the eigen-solve (~1e-16 ||A||): no damping, exactly as the rule below gives, without
     // the 6x6 eigen-solve (its cost, 1.3 us, was most of the conversion's). Otherwise the
-    // eigen-solve decides, as before.
+    // eigen-solve decides, as before. (Fixed-size Cholesky of vpSimLinalg6.h: Eigen::LLT's test at
+    // a fraction of its cost; A = B + c I with c > 0 is then positive definite too, and its factor
+    // solves the system.)
     const double t2 = params.singularValueThreshold * params.singularValueThreshold;
-    Mat6 B = A;
-    B.diagonal().array() -= (1.0 + 1e-6) * t2 + 1e-13 * A.trace();
-    const Eigen::LLT<Mat6> clearOfSingularity(B);
-    if (clearOfSingularity.info() == Eigen::Success) {
+    const double shift = (1.0 + 1e-6) * t2 + 1e-13 * A.trace();
+    Mat6 L;
+    Vec6 invDiag;
+    if (vpSimLinalg::cholesky(A, shift, L, invDiag) && vpSimLinalg::cholesky(A, 0.0, L, invDiag)) {
       nearSingular = false;
-      targets.noalias() = J.transpose() * A.ldlt().solve(fv);
+      Vec6 x = fv;
+      vpSimLinalg::choleskySolve(L, invDiag, x);
+      targets.noalias() = J.transpose() * x;
     } else {
       const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);
       const double smin = std::sqrt(std::max(0.0, lmin));
@@ -557,7 +569,22 @@ void vpRobotPandaSim::getPosition(const vpRobot::vpControlFrameType frame, vpCol
   }
 }
 
-vpHomogeneousMatrix vpRobotPandaSim::get_fMe() const { return get_fMflange() * m_impl->flMe; }
+vpHomogeneousMatrix vpRobotPandaSim::get_fMe() const
+{
+  vpHomogeneousMatrix fMe;
+  get_fMe(fMe);
+  return fMe;
+}
+
+void vpRobotPandaSim::get_fMe(vpHomogeneousMatrix &fMe) const
+{
+  const Impl &I = *m_impl;
+  double q[7];
+  I.readJoints(q, nullptr);
+  vpPandaPoses P;
+  I.model.computePoses(q, P);
+  fillVp(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMe);
+}
 
 vpHomogeneousMatrix vpRobotPandaSim::get_fMflange() const
 {
@@ -738,12 +765,28 @@ std::optional<double> vpRobotPandaSim::castRay(const double *o, const double *u,
   btCollisionWorld::ClosestRayResultCallback cb(from, to);
   cb.m_collisionFilterGroup = vpSimCollision::kRay;
   cb.m_collisionFilterMask = vpSimCollision::kTarget;
-  if (seeRobot) {
-    // validation only: a ray group that the arm accepts (and the target, through kRay)
-    cb.m_collisionFilterGroup = vpSimCollision::kRay | kValidationRay;
-    cb.m_collisionFilterMask = vpSimCollision::kTarget | vpSimCollision::kRobot;
-    m_impl->world->updateAabbs();
+  if (!seeRobot) {
+    // A sensor ray accepts only kTarget, and the target is the one object of that group: Bullet's
+    // ray test against it alone (rayTestSingle, the narrow phase that world->rayTest runs for
+    // each broad-phase candidate) gives the same hit without the broad-phase traversal.
+    btCollisionObject *target = m_impl->targetObject.get();
+    if (!target)
+      return std::nullopt;
+    btTransform fromT, toT;
+    fromT.setIdentity();
+    fromT.setOrigin(from);
+    toT.setIdentity();
+    toT.setOrigin(to);
+    btCollisionWorld::rayTestSingle(fromT, toT, target, target->getCollisionShape(), target->getWorldTransform(), cb);
+    if (!cb.hasHit())
+      return std::nullopt;
+    return cb.m_closestHitFraction * length;
   }
+  // validation only: a ray group that the arm accepts (and the target, through kRay), through
+  // the whole world
+  cb.m_collisionFilterGroup = vpSimCollision::kRay | kValidationRay;
+  cb.m_collisionFilterMask = vpSimCollision::kTarget | vpSimCollision::kRobot;
+  m_impl->world->updateAabbs();
   m_impl->world->rayTest(from, to, cb);
   if (!cb.hasHit())
     return std::nullopt;
@@ -777,13 +820,12 @@ void vpRobotPandaSim::fillSnapshot(vpSceneSnapshot &snap) const
   if ((fPe - P.t[8]).norm() > 1e-6)
     snap.capsules.push_back({toArr(P.t[8]), toArr(fPe), 0.03, 8});
   snap.capsules.push_back({toArr(fPe - 0.055 * fRe.col(2)), toArr(fPe + 0.055 * fRe.col(2)), 0.05, 8});
-  snap.fMe = toVp(fRe, fPe);
+  fillVp(fRe, fPe, snap.fMe);  // in place: a snapshot refilled at every control step allocates nothing
   if (hasTarget()) {
     const double w = 0.5 * I.targetW, h = 0.5 * I.targetH;
     const double cx[4] = {-w, w, w, -w}, cy[4] = {-h, -h, h, h};
-    for (int k = 0; k < 4; ++k) {
-      const vpColVector c = I.fMt * vpColVector(std::vector<double>{cx[k], cy[k], 0.0, 1.0});
-      snap.targetCorners[static_cast<std::size_t>(k)] = {c[0], c[1], c[2]};
-    }
+    for (std::size_t k = 0; k < 4; ++k)
+      for (unsigned r = 0; r < 3; ++r)
+        snap.targetCorners[k][r] = I.fMt[r][0] * cx[k] + I.fMt[r][1] * cy[k] + I.fMt[r][3];
   }
 }

@@ -73,7 +73,8 @@ vpSimProximitySensors::vpSimProximitySensors(const vpProximityArray &trueArray, 
 
 void vpSimProximitySensors::sample(const vpRobotPandaSim &robot, vpSimProximityScan &scan, std::mt19937 *rng) const
 {
-  const vpHomogeneousMatrix fMe = robot.get_fMe();
+  vpHomogeneousMatrix fMe;
+  robot.get_fMe(fMe);  // one matrix, no temporaries
   scan.sampleTime = robot.getTime();
   scan.readings.resize(m_n);
   scan.fOrigins.resize(m_n);

@@ -225,6 +225,41 @@ TEST(SimProximitySensors, RaysNeverSeeTheRobot)
   EXPECT_NEAR(*scan.readings[0].trueDistance, 0.8, 1e-9);
 }
 
+// A sensor ray is tested against the target alone (rayTestSingle); the validation ray goes through
+// the whole world (broad phase, every collider). Away from the arm both must give the same hit, to
+// the last bit, and the same misses (off the board, pointing away, too short).
+TEST(SimProximitySensors, SensorRayAgainstTheTargetAloneIsTheWorldRayTest)
+{
+  vpRobotPandaSim robot(panda());
+  robot.setPosition(vpPandaModel::getQNeutral());
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int hits = 0, misses = 0;
+  for (int k = 0; k < 400; ++k) {
+    // board 2-3 m from the base, facing it, tilted up to 50 deg; rays from 1.8 m out (clear of the arm)
+    const vpColVector dirOut = vec3(std::cos(2 * M_PI * u01(rng)), std::sin(2 * M_PI * u01(rng)), 0.0).normalize();
+    const vpColVector P = (2.0 + u01(rng)) * dirOut + vec3(0, 0, 0.5);
+    vpColVector n = -1.0 * dirOut;
+    n = (n + 0.8 * u01(rng) * randomUnit(rng)).normalize();
+    robot.setTarget(frameWithZ(n, P), 0.6, 0.6);
+    const vpColVector O = 1.8 * dirOut + vec3(0, 0, 0.5);
+    vpColVector u = (P - O + 0.6 * (u01(rng) - 0.5) * randomUnit(rng)).normalize();
+    if (k % 10 == 0) u = (vec3(0, 0, 1) + 0.3 * randomUnit(rng)).normalize();  // up, away from board and arm
+    const double length = 0.3 + 1.5 * u01(rng);
+    const std::optional<double> sensor = robot.castRay(O, u, length);
+    const std::optional<double> world = robot.castRay(O, u, length, true);
+    ASSERT_EQ(sensor.has_value(), world.has_value()) << "ray " << k;
+    if (sensor) {
+      EXPECT_EQ(*sensor, *world) << "ray " << k;
+      ++hits;
+    } else {
+      ++misses;
+    }
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 100);
+}
+
 TEST(SimProximitySensors, NoiseIsUniformWithinAmplitudeAndSeeded)
 {
   vpRobotPandaSim robot(panda());

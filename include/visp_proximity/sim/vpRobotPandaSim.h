@@ -160,6 +160,9 @@ public:
       vpPoseVector (t, theta u), 6. */
   void getPosition(const vpRobot::vpControlFrameType frame, vpColVector &position) const;
   vpHomogeneousMatrix get_fMe() const;       //!< pose of F_E in F_0 (from the model's FK at the current q)
+  /*! Same, written into \p fMe: no allocation (for the 100 Hz loop; a vpHomogeneousMatrix
+      allocates when constructed). */
+  void get_fMe(vpHomogeneousMatrix &fMe) const;
   vpHomogeneousMatrix get_fMflange() const;  //!< pose of the flange in F_0
   /*! JOINT_STATE: measured qdot (7); END_EFFECTOR_FRAME: eJe qdot (twist of F_E in F_E);
       REFERENCE_FRAME: fJe qdot (twist of F_E in F_0). */
