@@ -169,7 +169,9 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
   const int videoEvery =
       std::max(1, static_cast<int>(std::lround(1.0 / (spec.videoFps * cfg.control.period_s))));
 
-  vpColVector delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7), pose(6);
+  vpColVector delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7);
+  vpHomogeneousMatrix fMe;  // refilled in place at each control step
+  vpThetaUVector tu;
   K::Reduced trueReduced;
   K::Mat36 Ltrue;
   K::Gershgorin gersh;
@@ -197,6 +199,7 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
       for (int s = 0; s < physicsPerControl; ++s) {
         robot.step();
         sensors.update(robot);
+        if (spec.onPhysicsStep) spec.onPhysicsStep(robot);
       }
       continue;
     }
@@ -225,7 +228,7 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
     }
     // 2. True normal in F_E (toward the sensors) and its estimate n^_T = R_z(theta) n_T.
     //    The board's plane n_0 . x + D_0 = 0 in F_0 is fixed; in F_E its normal is fRe^T n_0.
-    const vpHomogeneousMatrix fMe = robot.get_fMe();
+    robot.get_fMe(fMe);
     for (int r = 0; r < 3; ++r) nT[r] = fMe[0][r] * fPlane.getA() + fMe[1][r] * fPlane.getB() + fMe[2][r] * fPlane.getC();
     for (int r = 0; r < 3; ++r) nHat[r] = Rz_theta[r][0] * nT[0] + Rz_theta[r][1] * nT[1] + Rz_theta[r][2] * nT[2];
 
@@ -266,7 +269,7 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
 
     // 5. Log the row.
     robot.getPosition(vpRobot::JOINT_STATE, q);
-    const vpThetaUVector tu(fMe);
+    tu.buildFrom(fMe);
     const K::Vec3 &e = task.e();
     int c = 0;
     row[c++] = t;
@@ -326,6 +329,7 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
     for (int s = 0; s < physicsPerControl && !stopped; ++s) {
       robot.step();
       sensors.update(robot);
+      if (spec.onPhysicsStep) spec.onPhysicsStep(robot);
       if (const auto j = robot.jointLimitReached())
         stop(vpRunStatus::JointLimit, "joint " + std::to_string(*j + 1) + " reached its limit at t = " +
                                           std::to_string(robot.getTime()) + " s");
@@ -341,6 +345,7 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
   for (int s = 0; s < physicsPerControl; ++s) {
     robot.step();
     sensors.update(robot);
+    if (spec.onPhysicsStep) spec.onPhysicsStep(robot);
   }
   if (!stopped) {
     const bool held = res.steps > 0 && res.tEnd - lastAbove >= cfg.stop.convergence_hold_s - 1e-9;

@@ -5,6 +5,12 @@
 #include <cstring>
 #include <stdexcept>
 
+namespace
+{
+// Longest field: a comma and the longest shortest-round-trip double, "-2.2250738585072014e-308" (24).
+constexpr std::size_t kMaxField = 32;
+}  // namespace
+
 vpCsvLog::~vpCsvLog() { close(); }
 
 void vpCsvLog::open(const std::string &path, const std::vector<std::string> &columns)
@@ -23,19 +29,23 @@ void vpCsvLog::open(const std::string &path, const std::vector<std::string> &col
   header += '\n';
   std::fputs(header.c_str(), m_file);
   std::fflush(m_file);
-  m_line.reserve(32 * m_columns);
+  m_line.assign(kMaxField * m_columns + 1, '\0');
+  m_length = 0;
   m_inRow = 0;
 }
 
 void vpCsvLog::add(double x)
 {
-  // Shortest representation that reads back to the same double (std::to_chars): exact, locale-free,
-  // deterministic, and several times cheaper than printf("%.17g").
-  char buf[40];
-  char *p = buf;
+  // Shortest representation that reads back to the same double (std::to_chars: exact, locale-free,
+  // deterministic, and several times cheaper than printf("%.17g")), written in place.
+  if (m_inRow >= m_columns) {  // too many values: counted, not written; endRow() reports it
+    ++m_inRow;
+    return;
+  }
+  char *p = m_line.data() + m_length;
   if (m_inRow) *p++ = ',';
-  const std::to_chars_result r = std::to_chars(p, buf + sizeof(buf), x);
-  m_line.append(buf, static_cast<std::size_t>(r.ptr - buf));
+  const std::to_chars_result r = std::to_chars(p, m_line.data() + m_line.size() - 1, x);
+  m_length = static_cast<std::size_t>(r.ptr - m_line.data());
   ++m_inRow;
 }
 
@@ -50,10 +60,10 @@ void vpCsvLog::endRow()
   if (m_inRow != m_columns)
     throw std::logic_error("vpCsvLog: " + m_path + ": row has " + std::to_string(m_inRow) + " values, header has " +
                            std::to_string(m_columns));
-  m_line += '\n';
-  std::fputs(m_line.c_str(), m_file);
+  m_line[m_length++] = '\n';
+  std::fwrite(m_line.data(), 1, m_length, m_file);
   std::fflush(m_file);
-  m_line.clear();
+  m_length = 0;
   m_inRow = 0;
 }
 

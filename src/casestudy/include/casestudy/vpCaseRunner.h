@@ -43,6 +43,9 @@ struct vpRunSpec {
   /*! Fault injection for tests only: called at each control step with the time and the measured
       readings (N, m) before the law uses them; may change them (e.g. to NaN). */
   std::function<void(double t, vpColVector &delta)> perturbReadings;
+  /*! Observer for benchmarks and tests: called with the robot after every physics step of the run,
+      including the initial hold (latency) and the safe stop; must not change the run. */
+  std::function<void(const vpRobotPandaSim &robot)> onPhysicsStep;
 };
 
 /*! Summary of one run (a row of results/summary.csv). */

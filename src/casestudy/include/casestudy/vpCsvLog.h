@@ -38,5 +38,6 @@ private:
   std::string m_path;
   std::size_t m_columns{0};
   std::size_t m_inRow{0};
-  std::string m_line;
+  std::vector<char> m_line;  //!< the current row: room for every column at its longest
+  std::size_t m_length{0};   //!< characters of the current row in m_line
 };
