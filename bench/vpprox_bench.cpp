@@ -286,19 +286,24 @@ public:
       Acc &a = m_acc[r.benchmark_name()];
       a.cpu.push_back(r.GetAdjustedCPUTime() / mult);
       a.real.push_back(r.GetAdjustedRealTime() / mult);
-      const auto c = r.counters.find("simulated_s");
-      if (c != r.counters.end()) a.simulated = c->second.value;
+      for (const auto &c : r.counters) a.counters[c.first] = c.second.value;
     }
   }
   bool has(const std::string &name) const { return m_acc.count(name) > 0; }
   double seconds(const std::string &name) const { return median(m_acc.at(name).cpu); }
   double realSeconds(const std::string &name) const { return median(m_acc.at(name).real); }
-  double simulated(const std::string &name) const { return m_acc.at(name).simulated; }
+  double counter(const std::string &name, const std::string &key) const
+  {
+    const auto &c = m_acc.at(name).counters;
+    const auto it = c.find(key);
+    return it == c.end() ? 0.0 : it->second;
+  }
+  double simulated(const std::string &name) const { return counter(name, "simulated_s"); }
 
 private:
   struct Acc {
     std::vector<double> cpu, real;
-    double simulated{0.0};
+    std::map<std::string, double> counters;  // of the last repetition
   };
   static double median(std::vector<double> x)
   {
@@ -327,6 +332,31 @@ namespace
 {
 #endif
 #ifdef VPPROX_BENCH_SIM
+// The real runner (case 1 of config/paper.yaml) against the bare world replaying its motion
+// (the same physics, step for step, checked by vpproxBenchSimCheck): the headline ratio of part 2.
+void printRunnerSummary(const RatioReporter &rep)
+{
+  const std::string run = "BM_RunCase/case:1/iterations:2", setup = "BM_RunCaseSetup",
+                    replay = "BM_BareBulletReplay/case:1";
+  if (rep.has(run) && rep.has(replay)) {
+    const double br = rep.seconds(replay), steps = rep.counter(replay, "physics_steps");
+    std::printf("\n---- the real runner (runCase, case 1, minimal, classical) vs the bare world replaying its motion ----\n");
+    std::printf("%-48s %9.2f us  (%.0f physics steps per run)\n", "bare Bullet step, replay of the run", br * 1e6, steps);
+    const double whole = rep.seconds(run) / steps;
+    if (rep.has(setup)) {
+      const double loopStep = (rep.seconds(run) - rep.seconds(setup)) / (steps - rep.counter(setup, "physics_steps"));
+      std::printf("%-48s %9.2f us\n", "runCase loop, per physics step (set-up excluded)", loopStep * 1e6);
+      std::printf("ratio runCase loop step / bare replay step        = %8.3f   overhead %.1f %% (target <= 15 %%: %s)\n",
+                  loopStep / br, 100.0 * (loopStep - br) / br, (loopStep - br) / br <= 0.15 ? "met" : "MISSED");
+      std::printf("%-48s %9.2f ms  (%.2f us per physics step of the run)\n", "set-up of one run (+ its 20 physics steps)",
+                  rep.seconds(setup) * 1e3, rep.seconds(setup) / steps * 1e6);
+    }
+    std::printf("%-48s %9.2f us\n", "runCase, per physics step (set-up included)", whole * 1e6);
+    std::printf("ratio runCase step (set-up incl.) / bare replay   = %8.3f   overhead %.1f %%\n", whole / br,
+                100.0 * (whole - br) / br);
+  }
+}
+
 // Part 2 summary: per physics step (1 kHz), 100 Hz pieces amortised over 10 physics steps.
 void printSimSummary(const RatioReporter &rep)
 {
@@ -366,13 +396,6 @@ void printSimSummary(const RatioReporter &rep)
                   100.0 * (wc - b) / b);
       line("arm-board contact (loop with - without)", wc - w);
     }
-  }
-  if (rep.has("BM_RunCase/case:1/iterations:2")) {  // the real runner: per physics step, setup included
-    const std::string name = "BM_RunCase/case:1/iterations:2";
-    const double w = rep.seconds(name) / (rep.simulated(name) * 1000.0);
-    std::printf("%-48s %9.2f us\n", "runCase case 1, per physics step (setup incl.)", w * 1e6);
-    std::printf("ratio runCase step / bare Bullet step             = %8.2f   overhead %.0f %% (target <= 15 %%: %s)\n",
-                w / b, 100.0 * (w - b) / b, (w - b) / b <= 0.15 ? "met" : "MISSED");
   }
   for (int red = 0; red < 2; ++red) {
     const std::string name = std::string("BM_ClosedLoop10s/redundant:") + (red ? "1" : "0") + "/iterations:3";
@@ -454,6 +477,7 @@ int main(int argc, char **argv)
              "BM_ControlStep_Ours_Minimal");
 #ifdef VPPROX_BENCH_SIM
   printSimSummary(rep);
+  printRunnerSummary(rep);
 #endif
   return 0;
 }

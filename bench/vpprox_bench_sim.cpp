@@ -6,6 +6,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
+#include <map>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -30,6 +33,7 @@
 #ifdef VPPROX_BENCH_RUNCASE
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpCaseRunner.h>
+#include <casestudy/vpCaseScene.h>
 #endif
 
 #include "vpBenchBareBullet.h"
@@ -425,6 +429,109 @@ void BM_RunCase(benchmark::State &state)
   state.counters["simulated_s"] = simulated;
 }
 BENCHMARK(BM_RunCase)->ArgName("case")->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// The set-up of one run (scene, initial-pose IK, Bullet world, sensors, first scan, CSV header)
+// with the shortest loop the configuration allows: two control rows, one control period and the
+// safe stop (kSetupPhysicsSteps physics steps). BM_RunCase minus this is its loop alone.
+constexpr int kSetupPhysicsSteps = 20;
+const vpCaseConfig &setupConfig()
+{
+  static const vpCaseConfig cfg = [] {
+    vpCaseConfig c = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+    c.control.duration_s = c.control.period_s;
+    c.stop.convergence_hold_s = c.control.period_s;
+    return c;
+  }();
+  return cfg;
+}
+void BM_RunCaseSetup(benchmark::State &state)
+{
+  vpRunSpec spec;
+  spec.caseId = 1;
+  spec.array = "minimal";
+  spec.law = vpCaseLaw::classical;
+  spec.csvPath = "/dev/null";
+  for (auto _ : state) {
+    const vpRunResult r = runCase(setupConfig(), spec);
+    benchmark::DoNotOptimize(r.finalErrorTrue);
+  }
+  state.counters["physics_steps"] = kSetupPhysicsSteps;
+}
+BENCHMARK(BM_RunCaseSetup)->Unit(benchmark::kMillisecond);
+
+// ---- the same physics without the runner: the bare world replays the run's motor targets ----
+/*! The motion of one runCase run (config/paper.yaml, minimal array, classical law): the joint
+    positions at the start, the motor velocity targets sent at every physics step, and the joint
+    positions after it (recorded through vpRunSpec::onPhysicsStep). */
+struct vpRecordedRun {
+  std::vector<double> q0;                       // 7
+  std::vector<std::array<double, 7>> targets, q;  // per physics step
+};
+const vpRecordedRun &recordedRun(int caseId)
+{
+  static std::map<int, vpRecordedRun> runs;
+  auto it = runs.find(caseId);
+  if (it != runs.end()) return it->second;
+  static const vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+  vpRecordedRun rec;
+  const vpColVector q0 = vpCaseScene(cfg).initialJoints();
+  rec.q0.assign(q0.data, q0.data + 7);
+  vpRunSpec spec;
+  spec.caseId = caseId;
+  spec.onPhysicsStep = [&rec](const vpRobotPandaSim &robot) {
+    const vpColVector u = robot.getJointVelocityCommand();
+    vpColVector q(7);
+    robot.getPosition(vpRobot::JOINT_STATE, q);
+    std::array<double, 7> a{}, b{};
+    for (unsigned i = 0; i < 7; ++i) {
+      a[i] = u[i];
+      b[i] = q[i];
+    }
+    rec.targets.push_back(a);
+    rec.q.push_back(b);
+  };
+  runCase(cfg, spec);
+  return runs.emplace(caseId, std::move(rec)).first->second;
+}
+std::unique_ptr<vpBenchBareBullet> makeReplayWorld(const vpRecordedRun &rec)
+{
+  const vpRobotPandaSimParams p;  // the runner's solver settings are the defaults (config/paper.yaml)
+  auto bare = std::make_unique<vpBenchBareBullet>(model(), p.solverIterations, true, vpBareSolver::MLCP_Dantzig);
+  bare->setPosition(rec.q0.data());
+  return bare;
+}
+/*! Largest |q_bare - q_run| over the replay of \p rec (rad): 0 when the bare world is the runner's physics. */
+double replayDeviation(const vpRecordedRun &rec)
+{
+  const std::unique_ptr<vpBenchBareBullet> bare = makeReplayWorld(rec);
+  double dq = 0.0, q[7], v[7];
+  for (std::size_t k = 0; k < rec.targets.size(); ++k) {
+    bare->setVelocityTargets(rec.targets[k].data());
+    bare->step();
+    bare->getJoints(q, v);
+    for (int i = 0; i < 7; ++i) dq = std::max(dq, std::fabs(q[i] - rec.q[k][static_cast<std::size_t>(i)]));
+  }
+  return dq;
+}
+// Arg: case id. One iteration = one physics step of the recorded run (restarted from q0 at its end).
+void BM_BareBulletReplay(benchmark::State &state)
+{
+  const vpRecordedRun &rec = recordedRun(static_cast<int>(state.range(0)));
+  const std::unique_ptr<vpBenchBareBullet> bare = makeReplayWorld(rec);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == rec.targets.size()) {
+      state.PauseTiming();
+      bare->setPosition(rec.q0.data());
+      k = 0;
+      state.ResumeTiming();
+    }
+    bare->setVelocityTargets(rec.targets[k++].data());
+    bare->step();
+  }
+  state.counters["physics_steps"] = static_cast<double>(rec.targets.size());
+}
+BENCHMARK(BM_BareBulletReplay)->ArgName("case")->Arg(1)->Unit(benchmark::kMicrosecond);
 #endif
 }  // namespace
 
@@ -470,6 +577,16 @@ bool vpproxBenchSimCheck()
                 it, dq, errBare, errRobot, good ? "OK" : "MISMATCH");
     ok = ok && good;
   }
+#ifdef VPPROX_BENCH_RUNCASE
+  {  // the replay baseline of BM_RunCase: the bare world reproduces the run's joint positions
+    const vpRecordedRun &rec = recordedRun(1);
+    const double dq = replayDeviation(rec);
+    const bool good = dq <= 1e-9 && rec.targets.size() > 1000;
+    std::printf("check bare Bullet replay of runCase case 1 (%zu physics steps): max |q_bare - q_run| = %.3g rad %s\n",
+                rec.targets.size(), dq, good ? "OK" : "MISMATCH");
+    ok = ok && good;
+  }
+#endif
   {  // informational: accuracy of the direct MLCP solver (not a precondition of any ratio)
     vpBenchBareBullet bare(model(), 10, true, vpBareSolver::MLCP_Dantzig);
     const vpColVector q = q0();
