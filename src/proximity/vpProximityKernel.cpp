@@ -115,11 +115,16 @@ Status generalizedInverse(const Reduced &r, Mat63 &Lminus, double *l_out)
   // l_scale needs three Euclidean norms; |m|_2 <= |m|_1 gives an upper bound of l_scale without
   // square roots, and passing the test against the bound implies passing it against l_scale: the
   // exact scale is computed only when the cheap test does not settle it. Same decision as before.
+  // The cross products c_j = m_{j+} x m_{j-} are the top blocks of L^- (times l), and the terms
+  // of l: with j = i-, m_i x m_{i+} = c_j, so l = sum_i beta_{i-} n_T . c_{i-} (same operations,
+  // same order, as lValue()); each is computed once.
+  Vec3 c[3];
+  for (int j = 0; j < 3; ++j) c[j] = r.m_beta.col(next(j)).cross(r.m_beta.col(prev(j)));
   double l = 0.0, upper = 0.0;
   const Eigen::RowVector3d l1 = r.m_beta.cwiseAbs().colwise().sum();
   for (int i = 0; i < 3; ++i) {
     const int ip = next(i), im = prev(i);
-    l += r.beta(im) * r.n_T.dot(r.m_beta.col(i).cross(r.m_beta.col(ip)));
+    l += r.beta(im) * r.n_T.dot(c[im]);
     upper += std::fabs(r.beta(im)) * l1(i) * l1(ip);
   }
   if (l_out)
@@ -136,7 +141,7 @@ Status generalizedInverse(const Reduced &r, Mat63 &Lminus, double *l_out)
   // eq. (20): column j = (1/l) [m_{j+} x m_{j-} ; beta_{j+} m_{j-} - beta_{j-} m_{j+}]
   for (int j = 0; j < 3; ++j) {
     const int jp = next(j), jm = prev(j);
-    Lminus.block<3, 1>(0, j) = inv_l * r.m_beta.col(jp).cross(r.m_beta.col(jm));
+    Lminus.block<3, 1>(0, j) = inv_l * c[j];
     Lminus.block<3, 1>(3, j) = inv_l * (r.beta(jp) * r.m_beta.col(jm) - r.beta(jm) * r.m_beta.col(jp));
   }
   return Status::Ok;
