@@ -364,17 +364,17 @@ void vpRobotPandaSim::Impl::computeTargets(const double *q, Vec7 &targets)
     // factorization, it is positive definite, so lambda_min(A) > threshold^2 beyond any rounding
     // of the eigen-solve (~1e-16 ||A||): no damping, exactly as the rule below gives, without
     // the 6x6 eigen-solve (its cost, 1.3 us, was most of the conversion's). Otherwise the
-    // eigen-solve decides, as before. (Fixed-size Cholesky of vpSimLinalg6.h: Eigen::LLT's test at
-    // a fraction of its cost; A = B + c I with c > 0 is then positive definite too, and its factor
-    // solves the system.)
+    // eigen-solve decides, as before. (Fixed-size root-free Cholesky of vpSimLinalg6.h: Eigen::LLT's
+    // test at a fraction of its cost; A = B + c I with c > 0 is then positive definite too, and
+    // its factors solve the system.)
     const double t2 = params.singularValueThreshold * params.singularValueThreshold;
     const double shift = (1.0 + 1e-6) * t2 + 1e-13 * A.trace();
     Mat6 L;
-    Vec6 invDiag;
-    if (vpSimLinalg::cholesky(A, shift, L, invDiag) && vpSimLinalg::cholesky(A, 0.0, L, invDiag)) {
+    Vec6 invD;
+    if (vpSimLinalg::ldlt(A, shift, L, invD) && vpSimLinalg::ldlt(A, 0.0, L, invD)) {
       nearSingular = false;
       Vec6 x = fv;
-      vpSimLinalg::choleskySolve(L, invDiag, x);
+      vpSimLinalg::ldltSolve(L, invD, x);
       targets.noalias() = J.transpose() * x;
     } else {
       const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);

@@ -1,6 +1,7 @@
-// The simulator's fixed-size 6x6 Cholesky (src/sim/vpSimLinalg6.h) against Eigen's LLT and LDLT,
-// which it replaces in the Cartesian-to-joint conversion: same factor, same solution, same
-// positive-definiteness decision, on matrices whose eigenvalues are known by construction.
+// The simulator's fixed-size 6x6 root-free Cholesky (src/sim/vpSimLinalg6.h) against Eigen's LLT
+// and LDLT, which it replaces in the Cartesian-to-joint conversion: the factors reproduce A, the
+// solution is Eigen's, and the positive-definiteness decision is Eigen::LLT's, on matrices whose
+// eigenvalues are known by construction.
 #include <cmath>
 #include <limits>
 #include <random>
@@ -47,23 +48,26 @@ TEST(SimLinalg, FactorAndSolveMatchEigen)
 {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  double worstL = 0.0, worstX = 0.0;
+  double worstA = 0.0, worstX = 0.0;
   for (int trial = 0; trial < 500; ++trial) {
     const Mat6 A = randomGram(rng);
-    Mat6 L;
-    Vec6 invDiag;
-    ASSERT_TRUE(vpSimLinalg::cholesky(A, 0.0, L, invDiag)) << "trial " << trial;
+    Mat6 L = Mat6::Constant(std::numeric_limits<double>::quiet_NaN());  // only the strict lower part may be read
+    Vec6 invD;
+    ASSERT_TRUE(vpSimLinalg::ldlt(A, 0.0, L, invD)) << "trial " << trial;
     const Eigen::LLT<Mat6> llt(A);
     ASSERT_EQ(llt.info(), Eigen::Success);
-    const Mat6 Le = llt.matrixL();
-    const Mat6 Lo = L.triangularView<Eigen::Lower>();
-    worstL = std::max(worstL, (Lo - Le).norm() / Le.norm());
-    for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(invDiag(i) * L(i, i), 1.0);
+    // L D L^T = A, and D = diag(L_llt)^2 (the two factorizations are the same one)
+    Mat6 Lu = Mat6::Identity();
+    Lu.triangularView<Eigen::StrictlyLower>() = L.triangularView<Eigen::StrictlyLower>();
+    const Vec6 D = invD.cwiseInverse();
+    worstA = std::max(worstA, (Lu * D.asDiagonal() * Lu.transpose() - A).norm() / A.norm());
+    const Vec6 dLlt = Mat6(llt.matrixL()).diagonal().cwiseAbs2();
+    EXPECT_LE((D - dLlt).norm(), 1e-12 * dLlt.norm()) << "trial " << trial;
 
     Vec6 b;
     for (int i = 0; i < 6; ++i) b(i) = u(rng);
     Vec6 x = b;
-    vpSimLinalg::choleskySolve(L, invDiag, x);
+    vpSimLinalg::ldltSolve(L, invD, x);
     const Vec6 xe = A.ldlt().solve(b);
     const double cond = llt.rcond() > 0.0 ? 1.0 / llt.rcond() : std::numeric_limits<double>::infinity();
     const double relX = (x - xe).norm() / xe.norm();
@@ -71,8 +75,8 @@ TEST(SimLinalg, FactorAndSolveMatchEigen)
     worstX = std::max(worstX, relX / cond);
     EXPECT_LE((A * x - b).norm(), 1e-12 * (A.norm() * x.norm() + b.norm())) << "trial " << trial;
   }
-  EXPECT_LE(worstL, 1e-13);  // seen: 1e-14
-  std::printf("largest relative difference to Eigen: factor %.2g, solution %.2g x cond(A)\n", worstL, worstX);
+  EXPECT_LE(worstA, 1e-14);
+  std::printf("largest relative error: |L D L^T - A| / |A| %.2g, solution vs Eigen %.2g x cond(A)\n", worstA, worstX);
 }
 
 TEST(SimLinalg, ShiftedDecisionIsEigenLltsAndTheEigenvalues)
@@ -91,8 +95,8 @@ TEST(SimLinalg, ShiftedDecisionIsEigenLltsAndTheEigenvalues)
     const bool above = trial % 2 == 0;
     const double shift = above ? lmin * (1.0 - rel(rng)) : lmin * (1.0 + rel(rng));
     Mat6 L;
-    Vec6 invDiag;
-    const bool ours = vpSimLinalg::cholesky(A, shift, L, invDiag);
+    Vec6 invD;
+    const bool ours = vpSimLinalg::ldlt(A, shift, L, invD);
     Mat6 B = A;
     B.diagonal().array() -= shift;
     const bool eigen = Eigen::LLT<Mat6>(B).info() == Eigen::Success;
@@ -107,18 +111,22 @@ TEST(SimLinalg, ShiftedDecisionIsEigenLltsAndTheEigenvalues)
 TEST(SimLinalg, RefusesSingularIndefiniteAndNonFinite)
 {
   Mat6 L;
-  Vec6 invDiag;
+  Vec6 invD;
   Mat6 A = Mat6::Identity();
   A(3, 3) = 0.0;  // singular
-  EXPECT_FALSE(vpSimLinalg::cholesky(A, 0.0, L, invDiag));
+  EXPECT_FALSE(vpSimLinalg::ldlt(A, 0.0, L, invD));
   A(3, 3) = -1.0;  // indefinite
-  EXPECT_FALSE(vpSimLinalg::cholesky(A, 0.0, L, invDiag));
+  EXPECT_FALSE(vpSimLinalg::ldlt(A, 0.0, L, invD));
   A = Mat6::Identity();
-  EXPECT_TRUE(vpSimLinalg::cholesky(A, 0.5, L, invDiag));
-  EXPECT_FALSE(vpSimLinalg::cholesky(A, 1.0, L, invDiag));  // I - I = 0
+  EXPECT_TRUE(vpSimLinalg::ldlt(A, 0.5, L, invD));
+  EXPECT_FALSE(vpSimLinalg::ldlt(A, 1.0, L, invD));  // I - I = 0
   A(2, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(vpSimLinalg::cholesky(A, 0.0, L, invDiag));
+  EXPECT_FALSE(vpSimLinalg::ldlt(A, 0.0, L, invD));
   A = Mat6::Identity();
   A(4, 1) = A(1, 4) = std::numeric_limits<double>::quiet_NaN();  // NaN off the diagonal reaches a pivot
-  EXPECT_FALSE(vpSimLinalg::cholesky(A, 0.0, L, invDiag));
+  EXPECT_FALSE(vpSimLinalg::ldlt(A, 0.0, L, invD));
+  // indefinite with positive diagonal: [[1, 2], [2, 1]] in the last block
+  A = Mat6::Identity();
+  A(5, 4) = A(4, 5) = 2.0;
+  EXPECT_FALSE(vpSimLinalg::ldlt(A, 0.0, L, invD));
 }
