@@ -365,14 +365,14 @@ void printSimSummary(const RatioReporter &rep)
                     cart = "BM_SimStep_CartesianCommand", loop = "BM_ClosedLoopStep/redundant:0/contact:0",
                     loopContact = "BM_ClosedLoopStep/redundant:0/contact:1";
   const char *pieces[][2] = {{"BM_SimSensorsSampleNow/redundant:0", "ray casts (sampleNow, 3 rays)"},
-                             {"BM_SimSensorsRead/redundant:0", "sensors.read (rays + noise + queue)"},
-                             {"BM_SimTargetNormal", "n_T from getTargetPlaneInE"},
                              {"BM_SimControlAndStability/redundant:0", "control law + stability criterion"},
                              {"BM_SimCollisionCheck", "collision check (snapshot + capsules/board)"},
                              {"BM_SimLogRow", "CSV row (assembly + to_chars + fflush)"}};
   if (!rep.has(bare)) return;
   const double b = rep.seconds(bare);
-  std::printf("\n---- closed loop, per 1 kHz physics step (CPU time; default settings: direct MLCP solver) ----\n");
+  std::printf("\n---- pieces of a 1 kHz physics step, each timed alone (CPU time; direct MLCP solver) ----\n"
+              "(the headline ratio is the real runner against the replay of its own motion, below: the bare\n"
+              " step's cost depends on the motion, so the pieces and the bench loop are not held against it)\n");
   std::printf("%-48s %9.2f us  (100 %%)\n", "bare Bullet step (same arm, motors, limits)", b * 1e6);
   auto line = [&](const char *what, double sec) {
     std::printf("%-48s %9.2f us  (%6.1f %% of the bare step)\n", what, sec * 1e6, 100.0 * sec / b);
@@ -387,13 +387,10 @@ void printSimSummary(const RatioReporter &rep)
     }
   if (rep.has(loop)) {  // the default: arm-board contact dynamics off, as vpRobotPandaSimParams
     const double w = rep.seconds(loop) / 10.0;
-    std::printf("%-48s %9.2f us\n", "whole closed-loop step, contact off (measured)", w * 1e6);
-    std::printf("ratio whole step / bare Bullet step               = %8.2f   overhead %.0f %% (target <= 15 %%: %s)\n",
-                w / b, 100.0 * (w - b) / b, (w - b) / b <= 0.15 ? "met" : "MISSED");
+    std::printf("%-48s %9.2f us\n", "bench loop step, contact off (its own motion)", w * 1e6);
     if (rep.has(loopContact)) {
       const double wc = rep.seconds(loopContact) / 10.0;
-      std::printf("ratio whole step (arm-board contact on) / bare     = %8.2f   overhead %.0f %%\n", wc / b,
-                  100.0 * (wc - b) / b);
+      std::printf("%-48s %9.2f us\n", "bench loop step, arm-board contact on", wc * 1e6);
       line("arm-board contact (loop with - without)", wc - w);
     }
   }
@@ -419,9 +416,9 @@ void printSimSummary(const RatioReporter &rep)
       std::printf("bare step, %2d iterations: %.2f us with limit constraints, %.2f us without\n", it,
                   rep.seconds(a) * 1e6, rep.seconds(n) * 1e6);
   }
-  if (rep.has(bare))
+  if (rep.has(bare) && rep.has("BM_BareBulletStep/50"))
     std::printf("bare step, direct MLCP (Dantzig) solver: %.2f us (%.2f x the 50-iteration PGS step)\n",
-                rep.seconds(bare) * 1e6, rep.has("BM_BareBulletStep/50") ? rep.seconds(bare) / rep.seconds("BM_BareBulletStep/50") : 0.0);
+                rep.seconds(bare) * 1e6, rep.seconds(bare) / rep.seconds("BM_BareBulletStep/50"));
 }
 #endif
 

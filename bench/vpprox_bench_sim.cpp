@@ -85,6 +85,7 @@ struct Scene {
     const vpHomogeneousMatrix eMt(vpTranslationVector(0.0, -0.22, 0.0), tilt * eRt);
     const vpHomogeneousMatrix fMt = robot.get_fMe() * eMt;
     robot.setTarget(fMt, 0.8, 0.8);
+    fPlane = robot.getTargetPlane();
     // The bench board is close enough to the hand that a capsule touches it (the runner would stop
     // the run there). The collision check is timed against the same board pushed 1 m back along
     // its normal, so that it scans every capsule and finds none: the runner's usual case.
@@ -109,6 +110,7 @@ struct Scene {
   vpServoProximity task;
   K::VecN deltaStarK;
   vpHomogeneousMatrix tMfCheck;  // F_f in the frame of the board used by the collision check
+  vpPlane fPlane;                 // the board's plane in F_0
 };
 
 // ---- the pieces of one control step of the runner, as functions shared by the benchmarks ----
@@ -121,6 +123,8 @@ struct ControlScratch {
   K::Vec3 eTrue;
   double row[3 * 16 + 64];
   vpSceneSnapshot snap;
+  vpHomogeneousMatrix fMe;  // of the control period (targetNormal), reused by logRow
+  vpThetaUVector tu;
   explicit ControlScratch(unsigned n) : delta(n), deltaTrue(n), deltaTrueK(n) {}
 };
 
@@ -135,12 +139,12 @@ bool readSensors(Scene &s, ControlScratch &c)
   }
   return true;
 }
+// As the runner: the board's fixed plane n_0 . x + D_0 = 0 in F_0, its normal in F_E is fRe^T n_0.
 void targetNormal(Scene &s, ControlScratch &c)
 {
-  const vpPlane ePlane = s.robot.getTargetPlaneInE();
-  c.nT[0] = ePlane.getA();
-  c.nT[1] = ePlane.getB();
-  c.nT[2] = ePlane.getC();
+  s.robot.get_fMe(c.fMe);
+  for (unsigned r = 0; r < 3; ++r)
+    c.nT[r] = c.fMe[0][r] * s.fPlane.getA() + c.fMe[1][r] * s.fPlane.getB() + c.fMe[2][r] * s.fPlane.getC();
 }
 void control(Scene &s, ControlScratch &c) { s.task.computeControlLaw(c.delta, c.nT, c.v); }  // case I: n^ = n
 void stabilityCriterion(Scene &s, ControlScratch &c)
@@ -165,8 +169,9 @@ void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
 {
   // the runner's row: t, e, e_true, v, delta, delta_true, n_T, n^_T, criterion, lambda_min, q, t_E, theta u
   s.robot.getPosition(vpRobot::JOINT_STATE, c.q);
-  const vpHomogeneousMatrix fMe = s.robot.get_fMe();
-  const vpThetaUVector tu(fMe);
+  const vpHomogeneousMatrix &fMe = c.fMe;
+  c.tu.buildFrom(fMe);
+  const vpThetaUVector &tu = c.tu;
   const K::Vec3 &e = s.task.e();
   const unsigned N = s.array.size();
   int k = 0;
@@ -264,26 +269,8 @@ BENCHMARK(BM_SimStep_CartesianCommand)->Unit(benchmark::kMicrosecond);
 
 
 // ---------------------------------------------------------------- 100 Hz pieces (per call)
-// sensors.read(robot): one rayTest per sensor + noise + queue. It samples only when the simulated
-// time has advanced, so a physics step (not timed) separates the calls.
-void BM_SimSensorsRead(benchmark::State &state)
-{
-  Scene s(state.range(0) != 0);
-  ControlScratch c(s.array.size());
-  for (auto _ : state) {
-    state.PauseTiming();
-    s.robot.step();
-    state.ResumeTiming();
-    if (!readSensors(s, c)) {
-      state.SkipWithError("target lost or arm touches the board");
-      break;
-    }
-    benchmark::DoNotOptimize(c.delta.data);
-  }
-}
-BENCHMARK(BM_SimSensorsRead)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
-
-// The same ray casts without the queue: sampleNow (noise-free, returns a new scan).
+// The ray casts of one sample (one per sensor, against the board): sampleNow, noise-free, a new
+// scan. (The runner samples through the sensors' queue, which adds a noise draw per sensor.)
 void BM_SimSensorsSampleNow(benchmark::State &state)
 {
   Scene s(state.range(0) != 0);
@@ -294,16 +281,6 @@ void BM_SimSensorsSampleNow(benchmark::State &state)
 }
 BENCHMARK(BM_SimSensorsSampleNow)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-void BM_SimTargetNormal(benchmark::State &state)
-{
-  Scene s(false);
-  ControlScratch c(s.array.size());
-  for (auto _ : state) {
-    targetNormal(s, c);
-    benchmark::DoNotOptimize(c.nT.data);
-  }
-}
-BENCHMARK(BM_SimTargetNormal)->Unit(benchmark::kMicrosecond);
 
 void BM_SimControlAndStability(benchmark::State &state)
 {

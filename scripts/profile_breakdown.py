@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""Attributes the samples of `perf script` (DWARF call graphs of vpprox_bench BM_RunCase) inside
+runCase: to Bullet's stepSimulation (the bare physics) or to the function directly under runCase
+that they are in, with one more level for the largest. Prints each as a percentage of the
+stepSimulation samples, i.e. of the Bullet step. Used by scripts/profile_runner.sh (issue 7)."""
+import collections
+import re
+import sys
+
+FRAME = re.compile(r"^\s*[0-9a-f]+\s+(.*?)\s+\((.*)\)\s*$")
+
+
+def frames(block):
+    out = []
+    for line in block.split("\n")[1:]:
+        m = FRAME.match(line)
+        if m:
+            out.append(m.group(1).split("+0x")[0])
+    return out
+
+
+def main():
+    top, second = collections.Counter(), collections.Counter()
+    bullet = inside = 0
+    for block in sys.stdin.read().split("\n\n"):
+        f = frames(block)  # leaf first
+        if "runCase" not in f:
+            continue
+        inside += 1
+        i = f.index("runCase")
+        if any("stepSimulation" in s for s in f[:i]):
+            bullet += 1
+            continue
+        child = f[i - 1] if i > 0 else "runCase (itself)"
+        top[child] += 1
+        if i > 1:
+            second[(child, f[i - 2])] += 1
+    if bullet == 0:
+        sys.exit("profile_breakdown: no sample in Bullet's stepSimulation under runCase (wrong binary or no DWARF?)")
+    print(f"{inside} samples in runCase, {bullet} of them in Bullet's stepSimulation")
+    print(f"everything else: {100.0 * (inside - bullet) / bullet:.2f} % of the Bullet step (set-up included)\n")
+    print("% of Bullet step  function under runCase")
+    for name, n in top.most_common(15):
+        print(f"{100.0 * n / bullet:16.2f}  {name[:100]}")
+    print("\n% of Bullet step  ... and under it")
+    for (a, b), n in second.most_common(15):
+        print(f"{100.0 * n / bullet:16.2f}  {a[:45]} > {b[:60]}")
+
+
+if __name__ == "__main__":
+    main()
