@@ -221,6 +221,14 @@ struct vpRobotPandaSim::Impl {
     }
   }
 
+  //! Model FK at the current joint positions.
+  void currentPoses(vpPandaPoses &P) const
+  {
+    double q[7];
+    readJoints(q, nullptr);
+    model.computePoses(q, P);
+  }
+
   void build();
   void updateTransforms()
   {
@@ -579,19 +587,15 @@ vpHomogeneousMatrix vpRobotPandaSim::get_fMe() const
 void vpRobotPandaSim::get_fMe(vpHomogeneousMatrix &fMe) const
 {
   const Impl &I = *m_impl;
-  double q[7];
-  I.readJoints(q, nullptr);
   vpPandaPoses P;
-  I.model.computePoses(q, P);
+  I.currentPoses(P);
   fillVp(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMe);
 }
 
 vpHomogeneousMatrix vpRobotPandaSim::get_fMflange() const
 {
-  double q[7];
-  m_impl->readJoints(q, nullptr);
   vpPandaPoses P;
-  m_impl->model.computePoses(q, P);
+  m_impl->currentPoses(P);
   return toVp(P.R[8], P.t[8]);
 }
 
@@ -796,10 +800,8 @@ std::optional<double> vpRobotPandaSim::castRay(const double *o, const double *u,
 void vpRobotPandaSim::fillSnapshot(vpSceneSnapshot &snap) const
 {
   const Impl &I = *m_impl;
-  double q[7];
-  I.readJoints(q, nullptr);
   vpPandaPoses P;
-  I.model.computePoses(q, P);
+  I.currentPoses(P);
   snap.time = getTime();
   snap.capsules.clear();
   snap.rays.clear();
