@@ -8,15 +8,12 @@
 
 #include <visp_proximity/sim/vpSimException.h>
 
+#include "vpSimDetail.h"
+
 namespace
 {
-std::string num(double v)
-{
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+using vpSimDetail::num;
+using vpSimDetail::fillPose;
 
 void requireFinite(double v, const std::string &key)
 {
@@ -81,17 +78,6 @@ vpPandaDH parseDH(const YamlCtx &y, const YAML::Node &n, const std::string &key)
   dh.d = y.number(n, "d", key);
   dh.alpha = y.number(n, "alpha", key);
   return dh;
-}
-
-void fillPose(const Eigen::Matrix3d &R, const Eigen::Vector3d &t, vpHomogeneousMatrix &M)
-{
-  for (unsigned i = 0; i < 3; ++i) {
-    for (unsigned j = 0; j < 3; ++j)
-      M[i][j] = R(i, j);
-    M[i][3] = t(i);
-  }
-  M[3][0] = M[3][1] = M[3][2] = 0.0;
-  M[3][3] = 1.0;
 }
 
 void toVp(const Eigen::Matrix<double, 6, 7> &J, vpMatrix &out)

@@ -24,22 +24,17 @@
 #include <visp_proximity/sim/vpSimException.h>
 
 #include "vpSimCollisionGroups.h"
+#include "vpSimDetail.h"
 #include "vpSimLinalg6.h"
 
 namespace
 {
+using vpSimDetail::num;
+using vpSimDetail::fillPose;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Vec7 = Eigen::Matrix<double, 7, 1>;
 using Mat67 = Eigen::Matrix<double, 6, 7>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
-
-std::string num(double v)
-{
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 btTransform toBt(const Eigen::Matrix3d &R, const Eigen::Vector3d &t)
 {
@@ -65,22 +60,10 @@ vpHomogeneousMatrix toVp(const btTransform &T)
   return M;
 }
 
-// (R, t) into an existing matrix: no allocation.
-void fillVp(const Eigen::Matrix3d &R, const Eigen::Vector3d &t, vpHomogeneousMatrix &M)
-{
-  for (unsigned i = 0; i < 3; ++i) {
-    for (unsigned j = 0; j < 3; ++j)
-      M[i][j] = R(i, j);
-    M[i][3] = t(i);
-  }
-  M[3][0] = M[3][1] = M[3][2] = 0.0;
-  M[3][3] = 1.0;
-}
-
 vpHomogeneousMatrix toVp(const Eigen::Matrix3d &R, const Eigen::Vector3d &t)
 {
   vpHomogeneousMatrix M;
-  fillVp(R, t, M);
+  fillPose(R, t, M);
   return M;
 }
 
@@ -589,7 +572,7 @@ void vpRobotPandaSim::get_fMe(vpHomogeneousMatrix &fMe) const
   const Impl &I = *m_impl;
   vpPandaPoses P;
   I.currentPoses(P);
-  fillVp(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMe);
+  fillPose(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMe);
 }
 
 vpHomogeneousMatrix vpRobotPandaSim::get_fMflange() const
@@ -767,12 +750,11 @@ std::optional<double> vpRobotPandaSim::castRay(const double *o, const double *u,
   const btVector3 from(o[0], o[1], o[2]);
   const btVector3 to(o[0] + length * u[0], o[1] + length * u[1], o[2] + length * u[2]);
   btCollisionWorld::ClosestRayResultCallback cb(from, to);
-  cb.m_collisionFilterGroup = vpSimCollision::kRay;
-  cb.m_collisionFilterMask = vpSimCollision::kTarget;
   if (!seeRobot) {
-    // A sensor ray accepts only kTarget, and the target is the one object of that group: Bullet's
-    // ray test against it alone (rayTestSingle, the narrow phase that world->rayTest runs for
-    // each broad-phase candidate) gives the same hit without the broad-phase traversal.
+    // A sensor ray (group kRay) accepts only kTarget, and the target is the one object of that
+    // group: Bullet's ray test against it alone (rayTestSingle, the narrow phase that
+    // world->rayTest runs for each broad-phase candidate; it reads no filter) gives the same hit
+    // without the broad-phase traversal.
     btCollisionObject *target = m_impl->targetObject.get();
     if (!target)
       return std::nullopt;
@@ -822,7 +804,7 @@ void vpRobotPandaSim::fillSnapshot(vpSceneSnapshot &snap) const
   if ((fPe - P.t[8]).norm() > 1e-6)
     snap.capsules.push_back({toArr(P.t[8]), toArr(fPe), 0.03, 8});
   snap.capsules.push_back({toArr(fPe - 0.055 * fRe.col(2)), toArr(fPe + 0.055 * fRe.col(2)), 0.05, 8});
-  fillVp(fRe, fPe, snap.fMe);  // in place: a snapshot refilled at every control step allocates nothing
+  fillPose(fRe, fPe, snap.fMe);  // in place: a snapshot refilled at every control step allocates nothing
   if (hasTarget()) {
     const double w = 0.5 * I.targetW, h = 0.5 * I.targetH;
     const double cx[4] = {-w, w, w, -w}, cy[4] = {-h, -h, h, h};

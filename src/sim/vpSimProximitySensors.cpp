@@ -5,15 +5,12 @@
 
 #include <visp_proximity/sim/vpSimException.h>
 
+#include "vpSimDetail.h"
+
 namespace
 {
-std::string num(double v)
-{
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+using vpSimDetail::num;
+
 void requireNonNegative(double v, const char *name)
 {
   if (!(std::isfinite(v) && v >= 0.0))
