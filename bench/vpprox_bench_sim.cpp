@@ -389,17 +389,37 @@ BENCHMARK(BM_ClosedLoop10s)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmar
 // The real runner on the paper's configuration (config/paper.yaml, its scene: board at 0.85 m,
 // tilted 30 deg), CSV to /dev/null. Arg: case id; minimal array, classical law.
 // Counter simulated_s: simulated time of the run, for the real-time factor.
-void BM_RunCase(benchmark::State &state)
+const vpCaseConfig &paperConfig()
 {
   static const vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+  return cfg;
+}
+// The runs measured: minimal array, classical law, CSV to /dev/null (written, as by the app).
+vpRunSpec benchSpec(int caseId)
+{
   vpRunSpec spec;
-  spec.caseId = static_cast<int>(state.range(0));
+  spec.caseId = caseId;
   spec.array = "minimal";
   spec.law = vpCaseLaw::classical;
   spec.csvPath = "/dev/null";
+  return spec;
+}
+// Physics steps of a run of \p cfg, counted through vpRunSpec::onPhysicsStep.
+int physicsStepsOf(const vpCaseConfig &cfg, int caseId)
+{
+  vpRunSpec spec = benchSpec(caseId);
+  int steps = 0;
+  spec.onPhysicsStep = [&steps](const vpRobotPandaSim &) { ++steps; };
+  runCase(cfg, spec);
+  return steps;
+}
+
+void BM_RunCase(benchmark::State &state)
+{
+  const vpRunSpec spec = benchSpec(static_cast<int>(state.range(0)));
   double simulated = 0.0;
   for (auto _ : state) {
-    const vpRunResult r = runCase(cfg, spec);
+    const vpRunResult r = runCase(paperConfig(), spec);
     simulated = r.tEnd;
     benchmark::DoNotOptimize(r.finalErrorTrue);
   }
@@ -409,12 +429,11 @@ BENCHMARK(BM_RunCase)->ArgName("case")->Arg(1)->Arg(4)->Unit(benchmark::kMillise
 
 // The set-up of one run (scene, initial-pose IK, Bullet world, sensors, first scan, CSV header)
 // with the shortest loop the configuration allows: two control rows, one control period and the
-// safe stop (kSetupPhysicsSteps physics steps). BM_RunCase minus this is its loop alone.
-constexpr int kSetupPhysicsSteps = 20;
+// safe stop (counter physics_steps). BM_RunCase minus this is its loop alone.
 const vpCaseConfig &setupConfig()
 {
   static const vpCaseConfig cfg = [] {
-    vpCaseConfig c = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+    vpCaseConfig c = paperConfig();
     c.control.duration_s = c.control.period_s;
     c.stop.convergence_hold_s = c.control.period_s;
     return c;
@@ -423,21 +442,18 @@ const vpCaseConfig &setupConfig()
 }
 void BM_RunCaseSetup(benchmark::State &state)
 {
-  vpRunSpec spec;
-  spec.caseId = 1;
-  spec.array = "minimal";
-  spec.law = vpCaseLaw::classical;
-  spec.csvPath = "/dev/null";
+  const vpRunSpec spec = benchSpec(1);
+  const int steps = physicsStepsOf(setupConfig(), 1);
   for (auto _ : state) {
     const vpRunResult r = runCase(setupConfig(), spec);
     benchmark::DoNotOptimize(r.finalErrorTrue);
   }
-  state.counters["physics_steps"] = kSetupPhysicsSteps;
+  state.counters["physics_steps"] = steps;
 }
 BENCHMARK(BM_RunCaseSetup)->Unit(benchmark::kMillisecond);
 
 // ---- the same physics without the runner: the bare world replays the run's motor targets ----
-/*! The motion of one runCase run (config/paper.yaml, minimal array, classical law): the joint
+/*! The motion of one BM_RunCase run (config/paper.yaml, benchSpec): the joint
     positions at the start, the motor velocity targets sent at every physics step, and the joint
     positions after it (recorded through vpRunSpec::onPhysicsStep). */
 struct vpRecordedRun {
@@ -449,12 +465,10 @@ const vpRecordedRun &recordedRun(int caseId)
   static std::map<int, vpRecordedRun> runs;
   auto it = runs.find(caseId);
   if (it != runs.end()) return it->second;
-  static const vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
   vpRecordedRun rec;
-  const vpColVector q0 = vpCaseScene(cfg).initialJoints();
+  const vpColVector q0 = vpCaseScene(paperConfig()).initialJoints();
   rec.q0.assign(q0.data, q0.data + 7);
-  vpRunSpec spec;
-  spec.caseId = caseId;
+  vpRunSpec spec = benchSpec(caseId);
   spec.onPhysicsStep = [&rec](const vpRobotPandaSim &robot) {
     const vpColVector u = robot.getJointVelocityCommand();
     vpColVector q(7);
@@ -467,7 +481,7 @@ const vpRecordedRun &recordedRun(int caseId)
     rec.targets.push_back(a);
     rec.q.push_back(b);
   };
-  runCase(cfg, spec);
+  runCase(paperConfig(), spec);
   return runs.emplace(caseId, std::move(rec)).first->second;
 }
 std::unique_ptr<vpBenchBareBullet> makeReplayWorld(const vpRecordedRun &rec)
