@@ -348,8 +348,8 @@ void printRunnerSummary(const RatioReporter &rep)
       std::printf("%-48s %9.2f us\n", "runCase loop, per physics step (set-up excluded)", loopStep * 1e6);
       std::printf("ratio runCase loop step / bare replay step        = %8.3f   overhead %.1f %% (target <= 15 %%: %s)\n",
                   loopStep / br, 100.0 * (loopStep - br) / br, (loopStep - br) / br <= 0.15 ? "met" : "MISSED");
-      std::printf("%-48s %9.2f ms  (%.2f us per physics step of the run)\n", "set-up of one run (+ its 20 physics steps)",
-                  rep.seconds(setup) * 1e3, rep.seconds(setup) / steps * 1e6);
+      std::printf("set-up of one run (+ its %2.0f physics steps)       %9.2f ms  (%.2f us per physics step of the run)\n",
+                  rep.counter(setup, "physics_steps"), rep.seconds(setup) * 1e3, rep.seconds(setup) / steps * 1e6);
     }
     std::printf("%-48s %9.2f us\n", "runCase, per physics step (set-up included)", whole * 1e6);
     std::printf("ratio runCase step (set-up incl.) / bare replay   = %8.3f   overhead %.1f %%\n", whole / br,
