@@ -286,7 +286,7 @@ public:
       Acc &a = m_acc[r.benchmark_name()];
       a.cpu.push_back(r.GetAdjustedCPUTime() / mult);
       a.real.push_back(r.GetAdjustedRealTime() / mult);
-      for (const auto &c : r.counters) a.counters[c.first] = c.second.value;
+      for (const auto &c : r.counters) a.counters[c.first].push_back(c.second.value);
     }
   }
   bool has(const std::string &name) const { return m_acc.count(name) > 0; }
@@ -296,14 +296,14 @@ public:
   {
     const auto &c = m_acc.at(name).counters;
     const auto it = c.find(key);
-    return it == c.end() ? 0.0 : it->second;
+    return it == c.end() ? 0.0 : median(it->second);
   }
   double simulated(const std::string &name) const { return counter(name, "simulated_s"); }
 
 private:
   struct Acc {
     std::vector<double> cpu, real;
-    std::map<std::string, double> counters;  // of the last repetition
+    std::map<std::string, std::vector<double>> counters;  // one value per repetition (median used)
   };
   static double median(std::vector<double> x)
   {
@@ -336,18 +336,30 @@ namespace
 // (the same physics, step for step, checked by vpproxBenchSimCheck): the headline ratio of part 2.
 void printRunnerSummary(const RatioReporter &rep)
 {
+  const std::string paired = "BM_RunnerVsReplay/iterations:8";
+  if (rep.has(paired)) {
+    std::printf("\n---- the real runner (runCase, case 1, minimal, classical) vs the bare world replaying its motion,\n"
+                "     timed back to back (run, set-up run, replay) in each of 8 iterations; medians ----\n");
+    std::printf("%-48s %9.2f us\n", "bare Bullet step, replay of the run", rep.counter(paired, "replay_step_us"));
+    std::printf("%-48s %9.2f us\n", "runCase loop, per physics step (set-up excluded)", rep.counter(paired, "loop_step_us"));
+    const double o = rep.counter(paired, "overhead_pct");
+    std::printf("overhead of the runner's loop over the replay          %5.1f %% (target <= 15 %%: %s)\n", o,
+                o <= 15.0 ? "met" : "MISSED");
+    std::printf("same, set-up of the run included                       %5.1f %%\n", rep.counter(paired, "overhead_with_setup_pct"));
+  }
+  // The same from separate benchmarks (medians of each; exposed to the machine changing speed between them).
   const std::string run = "BM_RunCase/case:1/iterations:2", setup = "BM_RunCaseSetup",
                     replay = "BM_BareBulletReplay/case:1";
   if (rep.has(run) && rep.has(replay)) {
     const double br = rep.seconds(replay), steps = rep.counter(replay, "physics_steps");
-    std::printf("\n---- the real runner (runCase, case 1, minimal, classical) vs the bare world replaying its motion ----\n");
+    std::printf("\n---- the same from separate benchmarks (medians of each: exposed to the machine changing speed between them) ----\n");
     std::printf("%-48s %9.2f us  (%.0f physics steps per run)\n", "bare Bullet step, replay of the run", br * 1e6, steps);
     const double whole = rep.seconds(run) / steps;
     if (rep.has(setup)) {
       const double loopStep = (rep.seconds(run) - rep.seconds(setup)) / (steps - rep.counter(setup, "physics_steps"));
       std::printf("%-48s %9.2f us\n", "runCase loop, per physics step (set-up excluded)", loopStep * 1e6);
-      std::printf("ratio runCase loop step / bare replay step        = %8.3f   overhead %.1f %% (target <= 15 %%: %s)\n",
-                  loopStep / br, 100.0 * (loopStep - br) / br, (loopStep - br) / br <= 0.15 ? "met" : "MISSED");
+      std::printf("ratio runCase loop step / bare replay step        = %8.3f   overhead %.1f %%\n", loopStep / br,
+                  100.0 * (loopStep - br) / br);
       std::printf("set-up of one run (+ its %2.0f physics steps)       %9.2f ms  (%.2f us per physics step of the run)\n",
                   rep.counter(setup, "physics_steps"), rep.seconds(setup) * 1e3, rep.seconds(setup) / steps * 1e6);
     }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <map>
 #include <vector>
 #include <cmath>
@@ -523,6 +524,52 @@ void BM_BareBulletReplay(benchmark::State &state)
   state.counters["physics_steps"] = static_cast<double>(rec.targets.size());
 }
 BENCHMARK(BM_BareBulletReplay)->ArgName("case")->Arg(1)->Unit(benchmark::kMicrosecond);
+
+/*! The headline ratio, robust to this VM changing speed between benchmarks: each iteration times,
+    back to back, a BM_RunCase run, a BM_RunCaseSetup run and a replay of the run in the bare world
+    (steady clock, one thread), and the per-iteration overheads go to counters as medians:
+      loop step = (T_run - T_setup) / (N - N_setup), replay step = T_replay / N,
+      overhead_pct = 100 (loop step / replay step - 1); overhead_with_setup_pct uses T_run / N. */
+void BM_RunnerVsReplay(benchmark::State &state)
+{
+  using Clock = std::chrono::steady_clock;
+  const vpRecordedRun &rec = recordedRun(1);
+  const vpRunSpec spec = benchSpec(1);
+  const double n = static_cast<double>(rec.targets.size()), nSetup = physicsStepsOf(setupConfig(), 1);
+  const std::unique_ptr<vpBenchBareBullet> bare = makeReplayWorld(rec);
+  std::vector<double> loop, replayStep, overhead, overheadAll;
+  for (auto _ : state) {
+    const Clock::time_point t0 = Clock::now();
+    benchmark::DoNotOptimize(runCase(paperConfig(), spec).finalErrorTrue);
+    const Clock::time_point t1 = Clock::now();
+    benchmark::DoNotOptimize(runCase(setupConfig(), spec).finalErrorTrue);
+    const Clock::time_point t2 = Clock::now();
+    bare->setPosition(rec.q0.data());
+    for (const std::array<double, 7> &u : rec.targets) {
+      bare->setVelocityTargets(u.data());
+      bare->step();
+    }
+    const Clock::time_point t3 = Clock::now();
+    const double tRun = std::chrono::duration<double>(t1 - t0).count(),
+                 tSetup = std::chrono::duration<double>(t2 - t1).count(),
+                 tReplay = std::chrono::duration<double>(t3 - t2).count();
+    const double l = (tRun - tSetup) / (n - nSetup), r = tReplay / n;
+    loop.push_back(l * 1e6);
+    replayStep.push_back(r * 1e6);
+    overhead.push_back(100.0 * (l / r - 1.0));
+    overheadAll.push_back(100.0 * (tRun / n / r - 1.0));
+  }
+  auto median = [](std::vector<double> x) {
+    std::sort(x.begin(), x.end());
+    const std::size_t k = x.size();
+    return k == 0 ? 0.0 : (k % 2 ? x[k / 2] : 0.5 * (x[k / 2 - 1] + x[k / 2]));
+  };
+  state.counters["loop_step_us"] = median(loop);
+  state.counters["replay_step_us"] = median(replayStep);
+  state.counters["overhead_pct"] = median(overhead);
+  state.counters["overhead_with_setup_pct"] = median(overheadAll);
+}
+BENCHMARK(BM_RunnerVsReplay)->Unit(benchmark::kMillisecond)->Iterations(8);
 #endif
 }  // namespace
 

@@ -59,5 +59,5 @@ if [ "${SKIP_SUITE:-0}" != 1 ]; then
   fi
 fi
 echo "== summary"
-grep -E "^ratio|^real-time|^suite|MISSED|met$" "$RESULTS/bench.txt" || true
+grep -E "^ratio|^overhead|^same, set-up|^real-time|^suite|MISSED|met$" "$RESULTS/bench.txt" || true
 echo "== full output: $RESULTS/bench.txt, JSON: $RESULTS/bench.json"
