@@ -100,8 +100,9 @@ void BM_Svd_PseudoInverse_3x6(benchmark::State &state)
   }
 }
 
-// Where our step's time goes: each kernel of computeControlLaw alone (minimal array).
-enum class KernelPart { Reduce, TaskError, Interaction, GeneralizedInverse, PseudoInverse, Law };
+// Where our step's time goes (minimal array): the one-pass kernel computeControlLaw calls
+// (controlStep: reduce, e, L, L^-, L^+), the law's product, and each separate kernel alone.
+enum class KernelPart { ControlStep, Reduce, TaskError, Interaction, GeneralizedInverse, PseudoInverse, Law };
 void kernelPart(benchmark::State &state, KernelPart part)
 {
   const std::vector<vpControlInput> &in = inputsOf(false);
@@ -121,10 +122,15 @@ void kernelPart(benchmark::State &state, KernelPart part)
   K::Mat63 out;
   K::Vec3 ek;
   K::Vec6 v;
+  K::Step step;
   unsigned int i = 0;
   for (auto _ : state) {
     const std::size_t k = i++ & (kInputs - 1);
     switch (part) {
+    case KernelPart::ControlStep:
+      K::controlStep(g, in[k].delta.data, in[k].delta.data, ds.data, red[k].n_T, step);
+      benchmark::DoNotOptimize(step.Lplus.data());
+      break;
     case KernelPart::Reduce:
       K::reduce(g, in[k].delta.data, red[k].n_T, r);
       benchmark::DoNotOptimize(r.beta.data());
@@ -153,6 +159,7 @@ void kernelPart(benchmark::State &state, KernelPart part)
     benchmark::ClobberMemory();
   }
 }
+void BM_Kernel_ControlStep(benchmark::State &s) { kernelPart(s, KernelPart::ControlStep); }
 void BM_Kernel_Reduce(benchmark::State &s) { kernelPart(s, KernelPart::Reduce); }
 void BM_Kernel_TaskError(benchmark::State &s) { kernelPart(s, KernelPart::TaskError); }
 void BM_Kernel_Interaction(benchmark::State &s) { kernelPart(s, KernelPart::Interaction); }
@@ -258,6 +265,7 @@ BENCHMARK(BM_ControlStep_vpServo_Redundant);
 BENCHMARK(BM_ControlStep_vpServoGeneric_Minimal);
 BENCHMARK(BM_ControlStep_vpServoGeneric_Redundant);
 BENCHMARK(BM_Svd_PseudoInverse_3x6);
+BENCHMARK(BM_Kernel_ControlStep);
 BENCHMARK(BM_Kernel_Reduce);
 BENCHMARK(BM_Kernel_TaskError);
 BENCHMARK(BM_Kernel_Interaction);

@@ -73,9 +73,10 @@ public:
   const vpColVector &getDesiredReadings() const { return m_deltaStar; }
 
   /*! Fast-path access to the last step's quantities (no copy). */
-  const vpProximityKernel::Mat36 &L() const { return m_L; }
-  const vpProximityKernel::Mat63 &inverse() const { return m_inv; }
-  const vpProximityKernel::Vec3 &e() const { return m_e; }
+  const vpProximityKernel::Mat36 &L() const { return m_step.L; }
+  //! L^+ or L^-, the inverse the last step used
+  const vpProximityKernel::Mat63 &inverse() const { return m_usedPlus ? m_step.Lplus : m_step.Lminus; }
+  const vpProximityKernel::Vec3 &e() const { return m_step.e; }
 
   void print(std::ostream &os) const;
   void print() const;
@@ -90,10 +91,7 @@ private:
   double m_lambdaConst{0.5};   //!< constant gain (default 0.5, 1/s)
   double m_lambdaValue{0.0};
   bool m_hasDesired{false};
-  vpProximityKernel::Reduced m_reduced;
   vpProximityKernel::VecN m_deltaStarK;
-  vpProximityKernel::Vec3 m_e{vpProximityKernel::Vec3::Zero()};
-  vpProximityKernel::Mat36 m_L{vpProximityKernel::Mat36::Zero()};
-  vpProximityKernel::Mat63 m_Lminus{vpProximityKernel::Mat63::Zero()};
-  vpProximityKernel::Mat63 m_inv{vpProximityKernel::Mat63::Zero()};
+  vpProximityKernel::Step m_step;  //!< the last step's reduced model, e, L, L^-, L^+ (controlStep)
+  bool m_usedPlus{true};           //!< the last step used L^+ (classical law), else L^-
 };

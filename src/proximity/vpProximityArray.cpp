@@ -101,6 +101,7 @@ vpProximityArray::vpProximityArray(const std::vector<vpRingExtrinsics> &extrinsi
     for (unsigned int i = 0; i < 3; ++i)
       m_geometry.C(i, jj) = C[i][static_cast<unsigned int>(j)];
   }
+  m_geometry.identityC = n == 3 && m_geometry.C.isIdentity(0.0);  // exactly I_3: eq. (8), see Geometry
 }
 
 vpProximityArray::vpProximityArray(const std::vector<vpRingExtrinsics> &extrinsics)

@@ -86,10 +86,11 @@ void vpServoProximity::computeControlLaw(const vpColVector &delta, const vpColVe
                                "(call setDesiredReadings or setDesiredDistance)");
   const K::Vec3 n(eN_T.data[0], eN_T.data[1], eN_T.data[2]);
   const double *at = (m_at == CURRENT) ? delta.data : m_deltaStarK.data();
+  // eq. (6)/(9), (7)/(10), (19)-(21) in one pass
   int bad = -1;
-  K::Status st = K::reduce(g, at, n, m_reduced, &bad);
+  K::Status st = K::controlStep(g, at, delta.data, m_deltaStarK.data(), n, m_step, &bad);
   if (st == K::Status::Ok && m_at == DESIRED) {
-    // Readings must be finite even when L_e is taken at delta* (reduce() checked them for CURRENT).
+    // Readings must be finite even when L_e is taken at delta* (controlStep() checked those at 'at').
     for (int j = 0; j < g.n; ++j)
       if (!std::isfinite(delta.data[j])) {
         st = K::Status::NonFinite;
@@ -98,33 +99,22 @@ void vpServoProximity::computeControlLaw(const vpColVector &delta, const vpColVe
         break;
       }
   }
+  if (st == K::Status::Singular) {
+    double scale = 0.0;
+    K::lValue(m_step.reduced, &scale);
+    vpproxdetail::throwIfError(st, "vpServoProximity::computeControlLaw", g, n, -1, at, m_step.l, scale);
+  }
   if (st != K::Status::Ok)
     vpproxdetail::throwIfError(st, "vpServoProximity::computeControlLaw", g, n, bad, at);
-
-  // eq. (6)/(9)
-  K::taskError(g, delta.data, m_deltaStarK.data(), m_e);
-  // eq. (7)/(10)
-  K::interaction(m_reduced, m_L);
-  // eq. (20)-(21)
-  double l = 0.0;
-  st = K::generalizedInverse(m_reduced, m_Lminus, &l);
-  if (st != K::Status::Ok) {
-    double scale = 0.0;
-    K::lValue(m_reduced, &scale);
-    vpproxdetail::throwIfError(st, "vpServoProximity::computeControlLaw", g, n, -1, at, l, scale);
-  }
-  if (m_law == CLASSICAL_PSEUDO_INVERSE)
-    K::pseudoInverseFromGeneralized(n, m_Lminus, m_inv);  // eq. (19)
-  else
-    m_inv = m_Lminus;
+  m_usedPlus = m_law == CLASSICAL_PSEUDO_INVERSE;
 
   // gain: constant, or adaptive in ||e||_inf (as vpServo; computed here to avoid vpColVector temporaries)
-  m_lambdaValue = m_constantGain ? m_lambdaConst : m_gain.value(m_e.cwiseAbs().maxCoeff());
+  m_lambdaValue = m_constantGain ? m_lambdaConst : m_gain.value(m_step.e.cwiseAbs().maxCoeff());
 
-  const K::Vec6 vk = -m_lambdaValue * (m_inv * m_e);  // eq. (12) / v = -lambda L^- e
+  const K::Vec6 vk = -m_lambdaValue * (inverse() * m_step.e);  // eq. (12) / v = -lambda L^- e
   if (!vk.allFinite()) {
     std::ostringstream os;
-    os << "vpServoProximity::computeControlLaw: velocity not finite (lambda = " << m_lambdaValue << ", l = " << l
+    os << "vpServoProximity::computeControlLaw: velocity not finite (lambda = " << m_lambdaValue << ", l = " << m_step.l
        << "): degenerate input";
     throw vpProximityException(vpProximityException::degenerateGeometry, os.str());
   }
@@ -145,13 +135,13 @@ vpColVector vpServoProximity::getError() const
 {
   vpColVector e(3);
   for (unsigned int i = 0; i < 3; ++i)
-    e[i] = m_e(static_cast<Eigen::Index>(i));
+    e[i] = m_step.e(static_cast<Eigen::Index>(i));
   return e;
 }
 
-vpMatrix vpServoProximity::getInteractionMatrix() const { return toVp(m_L); }
-vpMatrix vpServoProximity::getInverse() const { return toVp(m_inv); }
-vpMatrix vpServoProximity::getGeneralizedInverse() const { return toVp(m_Lminus); }
+vpMatrix vpServoProximity::getInteractionMatrix() const { return toVp(m_step.L); }
+vpMatrix vpServoProximity::getInverse() const { return toVp(inverse()); }
+vpMatrix vpServoProximity::getGeneralizedInverse() const { return toVp(m_step.Lminus); }
 
 void vpServoProximity::print(std::ostream &os) const
 {
@@ -167,7 +157,7 @@ void vpServoProximity::print(std::ostream &os) const
   os << "  delta* = " << (m_hasDesired ? "" : "(not set)");
   for (unsigned int i = 0; i < m_deltaStar.size(); ++i)
     os << m_deltaStar[i] << (i + 1 < m_deltaStar.size() ? " " : "");
-  os << "\n  e = " << m_e.transpose() << "\n  L_e =\n" << m_L << "\n  inverse used =\n" << m_inv << "\n";
+  os << "\n  e = " << m_step.e.transpose() << "\n  L_e =\n" << m_step.L << "\n  inverse used =\n" << inverse() << "\n";
 }
 
 void vpServoProximity::print() const { print(std::cout); }

@@ -44,6 +44,10 @@ struct Geometry {
   Mat3N origins;  //!< S_i = (r cos a, r sin a, d)
   Mat3N axes;     //!< n_Si = (cos a, sin a, 0)
   Mat3N C;        //!< combination matrix, 3xN
+  /*! C is exactly I_3 (the minimal array, s = delta, eq. (6)): reduce() then uses eq. (8),
+      beta_i = -1/(n_T . n_Si), m_beta_i = beta_i m_Si, instead of the sums of eq. (11) over C. The
+      two give the same bits (the sums add exact zeros); vpProximityArray sets it. */
+  bool identityC{false};
 };
 
 /*! The reduced model (beta_i, m_beta_i, n_T), i = 1..3, of eq. (8) (minimal) or (11) (C). */
@@ -97,6 +101,25 @@ void taskError(const Geometry &g, const double *delta, const double *delta_star,
     readings, n_T) and the estimated one \p est (estimated extrinsics, measured readings, n^_T):
     Mn = L L^-^ (eq. (29)) and Mp = L P^ L^-^ (eq. (28)). Returns Singular when l^ is too small. */
 Status closedLoop(const Reduced &truth, const Reduced &est, Mat3 &Mp, Mat3 &Mn);
+
+/*! The matrices of one control step (vpServoProximity::computeControlLaw), see controlStep(). */
+struct Step {
+  Reduced reduced;                 //!< eq. (8)/(11), at the readings L_e is taken at
+  Vec3 e{Vec3::Zero()};            //!< eq. (6)/(9): C (delta - delta*)
+  Mat36 L{Mat36::Zero()};          //!< eq. (7)/(10)/(13)
+  Mat63 Lminus{Mat63::Zero()};     //!< eq. (20): L^-
+  Mat63 Lplus{Mat63::Zero()};      //!< eq. (19): L^+ = P L^-
+  double l{0.0};                   //!< eq. (20)
+};
+
+/*! One control step in one pass: reduce() at \p at (the readings L_e is taken at), taskError()
+    of \p delta, interaction(), generalizedInverse() and L^+ = P L^- (eq. (19)), whose top block
+    P_top L^-_j = n_T (n_T . L^-_j) is taken as n_T (t_j / l) with t_j = n_T . (m_{j+} x m_{j-}),
+    the term of l it already has. Returns reduce()'s status (and \p bad_sensor) or Singular, as
+    the separate kernels would; equal to them up to rounding (test_proximity_kernel). The loops
+    over sensors are unrolled at compile time for N = 3 and N = 4 (the paper's arrays). */
+Status controlStep(const Geometry &g, const double *at, const double *delta, const double *delta_star, const Vec3 &n_T,
+                   Step &out, int *bad_sensor = nullptr);
 
 /*! Gershgorin analysis of the symmetric part of M (eq. (16)-(18)). */
 struct Gershgorin {
