@@ -3,17 +3,12 @@
 #include <visp_proximity/detail/vpProximityKernel.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Eigenvalues>
 
 namespace vpProximityKernel
 {
-namespace
-{
-inline int next(int i) { return i == 2 ? 0 : i + 1; }
-inline int prev(int i) { return i == 0 ? 2 : i - 1; }
-}  // namespace
-
 const char *toString(Status s)
 {
   switch (s) {
@@ -35,6 +30,23 @@ const char *toString(Status s)
 
 namespace
 {
+inline int next(int i) { return i == 2 ? 0 : i + 1; }
+inline int prev(int i) { return i == 0 ? 2 : i - 1; }
+
+/*! Calls f(N, Ident) with the compile-time shape of \p g, as std::integral_constant and
+    std::bool_constant: N = 3 with C = I (eq. (8)), N = 3 and N = 4 (the paper's arrays, loops
+    unrolled), otherwise N = 0 (a run-time loop over g.n sensors). */
+template <typename F> EIGEN_ALWAYS_INLINE auto byShape(const Geometry &g, F &&f)
+{
+  if (g.identityC && g.n == 3)
+    return f(std::integral_constant<int, 3>{}, std::true_type{});
+  if (g.n == 3)
+    return f(std::integral_constant<int, 3>{}, std::false_type{});
+  if (g.n == 4)
+    return f(std::integral_constant<int, 4>{}, std::false_type{});
+  return f(std::integral_constant<int, 0>{}, std::false_type{});
+}
+
 EIGEN_ALWAYS_INLINE Status checkNormalT(const Vec3 &n_T)
 {
   if (!n_T.allFinite())
@@ -212,25 +224,17 @@ Status checkNormal(const Vec3 &n_T) { return checkNormalT(n_T); }
 
 Status reduce(const Geometry &g, const double *delta, const Vec3 &n_T, Reduced &out, int *bad_sensor)
 {
-  if (g.identityC && g.n == 3)
-    return reduceT<3, true>(g, delta, n_T, out, bad_sensor);
-  if (g.n == 3)
-    return reduceT<3, false>(g, delta, n_T, out, bad_sensor);
-  if (g.n == 4)
-    return reduceT<4, false>(g, delta, n_T, out, bad_sensor);
-  return reduceT<0, false>(g, delta, n_T, out, bad_sensor);
+  return byShape(g, [&](auto N, auto Ident) {
+    return reduceT<decltype(N)::value, decltype(Ident)::value>(g, delta, n_T, out, bad_sensor);
+  });
 }
 
 Status controlStep(const Geometry &g, const double *at, const double *delta, const double *delta_star, const Vec3 &n_T,
                    Step &out, int *bad_sensor)
 {
-  if (g.identityC && g.n == 3)
-    return controlStepT<3, true>(g, at, delta, delta_star, n_T, out, bad_sensor);
-  if (g.n == 3)
-    return controlStepT<3, false>(g, at, delta, delta_star, n_T, out, bad_sensor);
-  if (g.n == 4)
-    return controlStepT<4, false>(g, at, delta, delta_star, n_T, out, bad_sensor);
-  return controlStepT<0, false>(g, at, delta, delta_star, n_T, out, bad_sensor);
+  return byShape(g, [&](auto N, auto Ident) {
+    return controlStepT<decltype(N)::value, decltype(Ident)::value>(g, at, delta, delta_star, n_T, out, bad_sensor);
+  });
 }
 
 Status reduce(const Geometry &g, const VecN &delta, const Vec3 &n_T, Reduced &out, int *bad_sensor)
@@ -284,10 +288,7 @@ void pseudoInverseFromGeneralized(const Vec3 &n_T, const Mat63 &Lminus, Mat63 &L
 
 void taskError(const Geometry &g, const double *delta, const double *delta_star, Vec3 &e)
 {
-  if (g.identityC && g.n == 3)
-    taskErrorT<3, true>(g, delta, delta_star, e);
-  else
-    taskErrorT<0, false>(g, delta, delta_star, e);
+  byShape(g, [&](auto N, auto Ident) { taskErrorT<decltype(N)::value, decltype(Ident)::value>(g, delta, delta_star, e); });
 }
 
 void taskError(const Geometry &g, const VecN &delta, const VecN &delta_star, Vec3 &e)
