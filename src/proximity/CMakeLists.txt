@@ -7,6 +7,7 @@ add_library(proximity
   vpFeatureProximityArray.cpp
   vpServoProximity.cpp
   vpProximityStability.cpp
+  vpProximityPlaneEstimator.cpp
 )
 add_library(visp_proximity::proximity ALIAS proximity)
 set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity)
