@@ -60,6 +60,6 @@ public:
   vpRowVector interactionAt(double delta, const vpColVector &eN_T, const vpColVector &eP) const;
 
 private:
-  vpColVector m_eS{3, 0.0};
-  vpColVector m_eN_S{3, 0.0};
+  vpColVector m_eS = vpColVector(3, 0.0);   // not {3, 0.0}: that is ViSP's initializer-list constructor
+  vpColVector m_eN_S = vpColVector(3, 0.0);
 };
