@@ -27,7 +27,7 @@ int main(int argc, char **argv)
   std::string configPath = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
   std::string output;
   int caseId = 0;
-  std::string array, law;
+  std::string array, law, plant = "bullet";
   bool all = false, render = false, quiet = false;
   double videoFps = 0.0;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -36,6 +36,10 @@ int main(int argc, char **argv)
   app.add_option("--case", caseId, "case 1..4 (Section IV-A..D); with --all: all cases")->check(CLI::Range(1, 99));
   app.add_option("--array", array, "minimal | redundant")->check(CLI::IsMember({"minimal", "redundant"}));
   app.add_option("--law", law, "classical | new")->check(CLI::IsMember({"classical", "new"}));
+  app.add_option("--plant", plant, "bullet (the simulated Panda) | kinematic (an ideal end effector moved by the exact "
+                                   "exponential of the twist: no arm)")
+      ->check(CLI::IsMember({"bullet", "kinematic"}))
+      ->capture_default_str();
   app.add_flag("--all", all, "run every case x array x law of the configuration (16 for the paper)");
   app.add_option("--output,-o", output, "output folder (default: the config's output.dir)");
   app.add_option("--set", sets, "override a configuration key: --set control.lambda=0.5 (repeatable)");
@@ -66,6 +70,7 @@ int main(int argc, char **argv)
     s.caseId = c;
     s.array = a;
     s.law = l;
+    s.plant = *parsePlantKind(plant);
     const std::string name = "case" + std::to_string(c) + "-" + a + "-" + toString(l);
     s.csvPath = (fs::path(output) / (name + ".csv")).string();
     if (render) s.snapshotPrefix = (fs::path(output) / "figures" / name).string();

@@ -48,8 +48,18 @@ arrays:
 #   id:               positive integer, unique (1..4 here)
 #   name:             short name [a-z0-9_-], used in output file names
 #   description:      one sentence (free text)
-#   normal_error_deg: theta (deg), |theta| < 90: the estimated normal is n^_T = R_z(theta) n_T,
-#                     n_T the true unit normal in F_E at each step, R_z about z_E (Section IV-B)
+#   normal_error_deg: theta (deg), |theta| < 90: the error on the estimated normal n^_T, a rotation
+#                     R_z(theta) about z_E (Section IV-B), applied as normal_estimate says
+#   normal_estimate:  where n^_T comes from (optional, default rotated_true):
+#     rotated_true:   n^_T = R_z(theta) n_T, n_T the true unit normal in F_E at each step
+#     fixed_desired:  n^_T = R_z(theta) n*_T, a constant in F_E (n*_T: the true normal at the desired pose)
+#     fixed_in_base:  the true normal at the start turned by theta about z_E of the initial pose,
+#                     held constant in the robot base and expressed in F_E through the robot's pose
+#     fitted:         R_z(theta) times the normal of the plane fitted to the measured readings with
+#                     the estimated extrinsics (vpProximityPlaneEstimator)
+#                     rotated_true is the paper's reading: the only one in which the law's normal error
+#                     is theta at every instant, as Section IV states it (README, "Where the estimated
+#                     normal comes from")
 #   model_errors:     per array name (optional; an array not listed has an exact model):
 #     alpha_offset_deg:      one offset per sensor (deg, |offset| <= 180): alpha^_i = alpha_i + offset_i
 #     ring_alpha_offset_deg: alternatively one offset per ring (deg), given to all its sensors
@@ -65,6 +75,7 @@ cases:
     name: perfect
     description: "Case I (Section IV-A): perfect model."
     normal_error_deg: 0
+    normal_estimate: rotated_true
     model_errors:
       minimal:   {alpha_offset_deg: [0, 0, 0], r_scale: 1.0, d_scale: 1.0}
       redundant: {alpha_offset_deg: [0, 0, 0, 0], r_scale: 1.0, d_scale: 1.0}
@@ -72,6 +83,7 @@ cases:
     name: all_errors
     description: "Case II (Section IV-B, Table II): errors on all parameters."
     normal_error_deg: 10
+    normal_estimate: rotated_true
     model_errors:
       # +10 deg on ring 1 (sensors 1, 2), -10 deg on ring 2 (sensor 3, or 3 and 4).
       minimal:   {alpha_offset_deg: [10, 10, -10], r_scale: 1.2, d_scale: 1.2}
@@ -80,6 +92,7 @@ cases:
     name: extrinsic_errors
     description: "Case III (Section IV-C, Table III): errors on the extrinsic parameters only."
     normal_error_deg: 0
+    normal_estimate: rotated_true
     model_errors:
       minimal:   {alpha_offset_deg: [18, 18, -18], r_scale: 1.2, d_scale: 1.2}
       redundant: {alpha_offset_deg: [18, 18, -18, -18], r_scale: 1.2, d_scale: 1.2}
@@ -87,6 +100,7 @@ cases:
     name: normal_error
     description: "Case IV (Section IV-D): surface normal error only, exact extrinsics."
     normal_error_deg: 27
+    normal_estimate: rotated_true
     model_errors:
       minimal:   {alpha_offset_deg: [0, 0, 0], r_scale: 1.0, d_scale: 1.0}
       redundant: {alpha_offset_deg: [0, 0, 0, 0], r_scale: 1.0, d_scale: 1.0}

@@ -4,6 +4,9 @@ add_library(casestudy STATIC
   vpCaseConfig.cpp
   vpCaseScene.cpp
   vpCaseRunner.cpp
+  vpCasePlant.cpp
+  vpClosedLoop.cpp
+  vpCaseNormalEstimate.cpp
   vpCsvLog.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

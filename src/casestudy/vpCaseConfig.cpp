@@ -643,7 +643,7 @@ vpCaseDefinition readCase(const Reader &R, const YAML::Node &n, const std::strin
                           const std::vector<vpCaseArrayConfig> &arrays)
 {
   vpCaseDefinition c;
-  MapView m(R, n, path, {"id", "name", "description", "normal_error_deg", "model_errors"});
+  MapView m(R, n, path, {"id", "name", "description", "normal_error_deg", "normal_estimate", "model_errors"});
   c.id = static_cast<int>(readInteger(R, m.req("id", "an integer in [1, 1000]"), m.child("id"), 1, 1000));
   const std::string nameAllowed = "1 to 64 characters among a-z 0-9 _ -";
   c.name = readString(R, m.req("name", nameAllowed), m.child("name"), nameAllowed, 64, true);
@@ -653,6 +653,11 @@ vpCaseDefinition readCase(const Reader &R, const YAML::Node &n, const std::strin
   const YAML::Node th = m.get("normal_error_deg");
   if (th.IsDefined())
     c.normal_error_deg = readNumber(R, th, m.child("normal_error_deg"), open(-90.0, 90.0));
+  const YAML::Node ne = m.get("normal_estimate");
+  if (ne.IsDefined()) {
+    const std::string v = readEnum(R, ne, m.child("normal_estimate"), vpNormalEstimateNames());
+    c.normal_estimate = *parseNormalEstimate(v);
+  }
   const YAML::Node me = m.get("model_errors");
   if (me.IsDefined() && !me.IsNull()) {
     MapView em(R, me, m.child("model_errors"), {});
@@ -876,6 +881,22 @@ vpCaseConfig buildConfig(const std::string &text, const std::string &name,
                          const std::vector<std::pair<std::string, std::string>> &overrides);
 
 }  // namespace
+
+const std::vector<std::string> &vpNormalEstimateNames()
+{
+  static const std::vector<std::string> names{"rotated_true", "fixed_desired", "fixed_in_base", "fitted"};
+  return names;
+}
+
+const char *toString(vpNormalEstimate e) { return vpNormalEstimateNames()[static_cast<std::size_t>(e)].c_str(); }
+
+std::optional<vpNormalEstimate> parseNormalEstimate(const std::string &name)
+{
+  const std::vector<std::string> &names = vpNormalEstimateNames();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<vpNormalEstimate>(i);
+  return std::nullopt;
+}
 
 vpCaseModelError vpCaseDefinition::modelError(const std::string &arrayName, std::size_t nSensors) const
 {

@@ -73,19 +73,19 @@ bool vpCaseScene::inverseKinematics(const vpPandaModel &model, const vpHomogeneo
   return false;
 }
 
-vpCaseScene::vpCaseScene(const vpCaseConfig &cfg)
-    : m_model([&] {
-        const std::string root = VPPROX_SOURCE_ROOT;
-        const std::string file = cfg.robot.model_file.empty() || cfg.robot.model_file[0] == '/'
-                                     ? cfg.robot.model_file
-                                     : root + "/" + cfg.robot.model_file;
-        try {
-          return vpPandaModel::load(file);
-        } catch (const std::exception &ex) {
-          throw vpConfigError(cfg.source_name + ": key 'robot.model_file': cannot load '" + file + "': " + ex.what());
-        }
-      }())
+vpCaseScene::vpCaseScene(const vpCaseConfig &cfg, bool withRobot)
 {
+  if (withRobot) {
+    const std::string root = VPPROX_SOURCE_ROOT;
+    const std::string file = cfg.robot.model_file.empty() || cfg.robot.model_file[0] == '/'
+                                 ? cfg.robot.model_file
+                                 : root + "/" + cfg.robot.model_file;
+    try {
+      m_model = vpPandaModel::load(file);
+    } catch (const std::exception &ex) {
+      throw vpConfigError(cfg.source_name + ": key 'robot.model_file': cannot load '" + file + "': " + ex.what());
+    }
+  }
   m_robotParams.dt = cfg.robot.physics_dt_s;
   m_robotParams.solverIterations = cfg.robot.solver_iterations;
 
@@ -128,9 +128,10 @@ vpCaseScene::vpCaseScene(const vpCaseConfig &cfg)
                                    vpRotationMatrix(vpRxyzVector(cfg.initial.rx_deg * kDeg, 0.0,
                                                                  cfg.initial.rz_deg * kDeg)));
   m_fMe_initial = m_fMe_desired * offset;
+  if (!withRobot) return;
   vpColVector seed(7);
   for (int j = 0; j < 7; ++j) seed[j] = cfg.robot.q0_rad[j];
-  if (!inverseKinematics(m_model, m_flMe, m_fMe_initial, seed, m_q0))
+  if (!inverseKinematics(*m_model, m_flMe, m_fMe_initial, seed, m_q0))
     throw vpConfigError(cfg.source_name + ": keys 'initial.*' / 'robot.q0_rad': the initial pose of F_E is not "
                         "reachable within the joint limits from the seed q0 (inverse kinematics did not converge)");
 }

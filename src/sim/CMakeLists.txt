@@ -4,6 +4,7 @@ add_library(sim
   vpPandaModel.cpp
   vpRobotPandaSim.cpp
   vpSimProximitySensors.cpp
+  vpSimKinematicEndEffector.cpp
   vpSceneRenderer.cpp
 )
 add_library(visp_proximity::sim ALIAS sim)

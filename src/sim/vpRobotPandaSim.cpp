@@ -801,15 +801,8 @@ void vpRobotPandaSim::fillSnapshot(vpSceneSnapshot &snap) const
   // Array mount (drawing only, not a collider): flange -> F_E, and a body along z of F_E.
   const Eigen::Vector3d fPe = P.t[8] + P.R[8] * I.flTe;
   const Eigen::Matrix3d fRe = P.R[8] * I.flRe;
-  if ((fPe - P.t[8]).norm() > 1e-6)
-    snap.capsules.push_back({toArr(P.t[8]), toArr(fPe), 0.03, 8});
-  snap.capsules.push_back({toArr(fPe - 0.055 * fRe.col(2)), toArr(fPe + 0.055 * fRe.col(2)), 0.05, 8});
+  vpSimDetail::appendArrayBody(P.t[8], fPe, fRe, snap.capsules);
   fillPose(fRe, fPe, snap.fMe);  // in place: a snapshot refilled at every control step allocates nothing
-  if (hasTarget()) {
-    const double w = 0.5 * I.targetW, h = 0.5 * I.targetH;
-    const double cx[4] = {-w, w, w, -w}, cy[4] = {-h, -h, h, h};
-    for (std::size_t k = 0; k < 4; ++k)
-      for (unsigned r = 0; r < 3; ++r)
-        snap.targetCorners[k][r] = I.fMt[r][0] * cx[k] + I.fMt[r][1] * cy[k] + I.fMt[r][3];
-  }
+  if (hasTarget())
+    vpSimDetail::fillBoardCorners(I.fMt, I.targetW, I.targetH, snap);
 }

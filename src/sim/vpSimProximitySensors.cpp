@@ -68,11 +68,11 @@ vpSimProximitySensors::vpSimProximitySensors(const vpProximityArray &trueArray, 
   }
 }
 
-void vpSimProximitySensors::sample(const vpRobotPandaSim &robot, vpSimProximityScan &scan, std::mt19937 *rng) const
+void vpSimProximitySensors::sample(const vpSimSensorPlatform &platform, vpSimProximityScan &scan, std::mt19937 *rng) const
 {
   vpHomogeneousMatrix fMe;
-  robot.get_fMe(fMe);  // one matrix, no temporaries
-  scan.sampleTime = robot.getTime();
+  platform.get_fMe(fMe);  // one matrix, no temporaries
+  scan.sampleTime = platform.getTime();
   scan.readings.resize(m_n);
   scan.fOrigins.resize(m_n);
   scan.fDirections.resize(m_n);
@@ -92,7 +92,7 @@ void vpSimProximitySensors::sample(const vpRobotPandaSim &robot, vpSimProximityS
     const double draw = (rng && a > 0.0) ? noise(*rng) : 0.0;
     vpSimProximityReading &rd = scan.readings[i];
     rd = vpSimProximityReading();
-    const std::optional<double> s = robot.hasTarget() ? robot.castRay(o.data(), u.data(), m_params.searchLength) : std::nullopt;
+    const std::optional<double> s = platform.hasTarget() ? platform.castSensorRay(o.data(), u.data(), m_params.searchLength) : std::nullopt;
     if (!s) {
       rd.status = vpSimRangeStatus::NoHit;
     } else if (*s > m_params.maxRange) {
@@ -106,9 +106,9 @@ void vpSimProximitySensors::sample(const vpRobotPandaSim &robot, vpSimProximityS
   }
 }
 
-void vpSimProximitySensors::update(const vpRobotPandaSim &robot)
+void vpSimProximitySensors::update(const vpSimSensorPlatform &platform)
 {
-  const double t = robot.getTime();
+  const double t = platform.getTime();
   bool due;
   if (m_params.samplingPeriod <= 0.0)
     due = !m_lastSample || t > *m_lastSample + kTimeEps;
@@ -128,7 +128,7 @@ void vpSimProximitySensors::update(const vpRobotPandaSim &robot)
     m_queue.push_back(std::move(m_spare.back()));
     m_spare.pop_back();
   }
-  sample(robot, m_queue.back(), &m_rng);
+  sample(platform, m_queue.back(), &m_rng);
   m_lastSample = t;
 }
 
@@ -144,16 +144,16 @@ const std::optional<vpSimProximityScan> &vpSimProximitySensors::output(double t)
   return m_output;
 }
 
-const std::optional<vpSimProximityScan> &vpSimProximitySensors::read(const vpRobotPandaSim &robot)
+const std::optional<vpSimProximityScan> &vpSimProximitySensors::read(const vpSimSensorPlatform &platform)
 {
-  update(robot);
-  return output(robot.getTime());
+  update(platform);
+  return output(platform.getTime());
 }
 
-vpSimProximityScan vpSimProximitySensors::sampleNow(const vpRobotPandaSim &robot) const
+vpSimProximityScan vpSimProximitySensors::sampleNow(const vpSimSensorPlatform &platform) const
 {
   vpSimProximityScan scan;
-  sample(robot, scan, nullptr);  // noise-free: the generator is not used
+  sample(platform, scan, nullptr);  // noise-free: the generator is not used
   return scan;
 }
 

@@ -158,11 +158,11 @@ std::string contractHeader(int n)
   // shows up here.
   if (n == 3)
     return "t,e_1,e_2,e_3,e_true_1,e_true_2,e_true_3,v_x,v_y,v_z,w_x,w_y,w_z,delta_1,delta_2,delta_3,"
-           "delta_true_1,delta_true_2,delta_true_3,n_x,n_y,n_z,nhat_x,nhat_y,nhat_z,criterion,lambda_min,"
-           "q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
+           "delta_true_1,delta_true_2,delta_true_3,n_x,n_y,n_z,nhat_x,nhat_y,nhat_z,normal_error_deg,"
+           "criterion,lambda_min,q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
   return "t,e_1,e_2,e_3,e_true_1,e_true_2,e_true_3,v_x,v_y,v_z,w_x,w_y,w_z,delta_1,delta_2,delta_3,delta_4,"
-         "delta_true_1,delta_true_2,delta_true_3,delta_true_4,n_x,n_y,n_z,nhat_x,nhat_y,nhat_z,criterion,"
-         "lambda_min,q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
+         "delta_true_1,delta_true_2,delta_true_3,delta_true_4,n_x,n_y,n_z,nhat_x,nhat_y,nhat_z,"
+         "normal_error_deg,criterion,lambda_min,q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
 }
 
 std::string firstLine(const std::string &path)
@@ -186,7 +186,9 @@ TEST(CaseRunnerCsv, HeaderIsTheReadmeContract)
     if (n <= 4) {
       EXPECT_EQ(h, contractHeader(n));
     }
-    EXPECT_EQ(vpCsvLog::runColumns(n).size(), static_cast<std::size_t>(1 + 3 + 3 + 6 + 2 * n + 6 + 2 + 7 + 6));
+    EXPECT_EQ(vpCsvLog::runColumns(n).size(), static_cast<std::size_t>(1 + 3 + 3 + 6 + 2 * n + 6 + 1 + 2 + 7 + 6));
+    EXPECT_EQ(vpCsvLog::runColumns(n, false).size(), static_cast<std::size_t>(1 + 3 + 3 + 6 + 2 * n + 6 + 1 + 2 + 6))
+        << "the kinematic plant has no joints";
   }
 }
 
@@ -224,6 +226,10 @@ TEST(CaseRunnerCsv, RowsObeyTheContract)
       // R_z(theta) keeps z and turns (x, y) by theta: the signed angle from (n_x, n_y) to (nhat_x, nhat_y).
       ASSERT_NEAR(hz, nz, 1e-12) << "row " << r;
       ASSERT_NEAR(std::atan2(nx * hy - ny * hx, nx * hx + ny * hy), theta, 1e-9) << "row " << r;
+      // normal_error_deg: the angle between n and n^ (here |theta| in 3-D, since z is kept only when
+      // n lies in the x-y plane: the angle is that of the 3-D vectors, computed independently).
+      const double dot = nx * hx + ny * hy + nz * hz;
+      ASSERT_NEAR(c.at(r, "normal_error_deg"), std::acos(std::min(1.0, dot)) * 180.0 / kPi, 1e-6) << "row " << r;
       for (int i = 0; i < N; ++i) {
         const double d = c.at(r, "delta_" + std::to_string(i + 1)), dt = c.at(r, "delta_true_" + std::to_string(i + 1));
         ASSERT_LE(std::fabs(d - dt), a + 1e-12) << "row " << r << ": uniform noise in [-a, a], sampled now";

@@ -18,6 +18,7 @@
 
 #include <visp_proximity/sim/vpPandaModel.h>
 #include <visp_proximity/sim/vpSceneSnapshot.h>
+#include <visp_proximity/sim/vpSimSensorPlatform.h>
 
 /*! Constraint solver of the physics step (the 7 joint motors, the 7 joint-limit constraints and,
     when enabled, the arm-board contacts).
@@ -114,13 +115,13 @@ struct vpRobotPandaSimParams {
   Not thread-safe. All methods throw vpSimException on bad input (size, non-finite values, joints
   out of limits) naming the quantity.
 */
-class vpRobotPandaSim
+class vpRobotPandaSim : public vpSimSensorPlatform
 {
 public:
   /*! \throw vpSimException::badParameter on a bad parameter. The robot starts at
       vpPandaModel::getQNeutral() at rest, with flMe = identity and no target. */
   explicit vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSimParams &params = vpRobotPandaSimParams());
-  ~vpRobotPandaSim();
+  ~vpRobotPandaSim() override;
   vpRobotPandaSim(const vpRobotPandaSim &) = delete;
   vpRobotPandaSim &operator=(const vpRobotPandaSim &) = delete;
 
@@ -152,7 +153,7 @@ public:
   // ---- simulation ----
   void step();                                       //!< one physics step of dt
   void step(unsigned int n);                          //!< n physics steps
-  double getTime() const;                             //!< simulated time (s), n_steps * dt
+  double getTime() const override;                    //!< simulated time (s), n_steps * dt
   unsigned long long getStepCount() const;
 
   // ---- state ----
@@ -162,7 +163,7 @@ public:
   vpHomogeneousMatrix get_fMe() const;       //!< pose of F_E in F_0 (from the model's FK at the current q)
   /*! Same, written into \p fMe: no allocation (for the 100 Hz loop; a vpHomogeneousMatrix
       allocates when constructed). */
-  void get_fMe(vpHomogeneousMatrix &fMe) const;
+  void get_fMe(vpHomogeneousMatrix &fMe) const override;
   vpHomogeneousMatrix get_fMflange() const;  //!< pose of the flange in F_0
   /*! JOINT_STATE: measured qdot (7); END_EFFECTOR_FRAME: eJe qdot (twist of F_E in F_E);
       REFERENCE_FRAME: fJe qdot (twist of F_E in F_0). */
@@ -195,7 +196,7 @@ public:
       see (it should face the robot). Replaces any previous target.
       \throw vpSimException::badParameter when a size is not finite and > 0. */
   void setTarget(const vpHomogeneousMatrix &fMt, double width, double height);
-  bool hasTarget() const;
+  bool hasTarget() const override;
   vpHomogeneousMatrix getTargetPose() const;  //!< fMt. \throw vpSimException::badState without target
   /*! Target plane in F_0, ViSP/servo-library convention (A, B, C) = +z of F_T, D such that
       n . x + D = 0. \throw badState without target. */
@@ -216,6 +217,11 @@ public:
                                 bool seeRobot = false) const;
   /*! Allocation-free variant of castRay with raw 3-arrays. */
   std::optional<double> castRay(const double *fOrigin, const double *fDir, double length, bool seeRobot = false) const;
+  /*! The sensors' ray: castRay(fOrigin, fDir, length) against the target alone. */
+  std::optional<double> castSensorRay(const double *fOrigin, const double *fDir, double length) const override
+  {
+    return castRay(fOrigin, fDir, length, false);
+  }
 
   /*! Fills \p snap with time, fMe, the arm's capsules in F_0 (from the model data, plus a capsule
       for the array mount, link 8) and the target's corners. Rays are cleared (the sensors add them). */

@@ -13,7 +13,8 @@
 #include <visp3/core/vpColVector.h>
 
 #include <visp_proximity/vpProximityArray.h>
-#include <visp_proximity/sim/vpRobotPandaSim.h>
+#include <visp_proximity/sim/vpSceneSnapshot.h>
+#include <visp_proximity/sim/vpSimSensorPlatform.h>
 #include <visp_proximity/sim/vpSceneSnapshot.h>
 
 /*! Result of one sensor's ray. */
@@ -58,11 +59,12 @@ struct vpSimProximitySensorsParams {
 /*!
   \class vpSimProximitySensors
   \brief The true array (vpProximityArray: sensor origins S_i and axes n_Si in F_E) simulated by
-  one closest-hit btCollisionWorld::rayTest per sensor from S_i along n_Si, expressed in F_0 with
-  the robot's current fMe. The rays use a collision group that the arm's links do not accept, so a
+  one closest-hit ray per sensor from S_i along n_Si, expressed in F_0 with the platform's current
+  fMe (vpSimSensorPlatform::castSensorRay: Bullet's ray test against the board for
+  vpRobotPandaSim, the analytic ray/rectangle intersection for vpSimKinematicEndEffector). A
   sensor never sees the robot; only the target is seen.
 
-  Timing: update(robot) takes a sample when one is due (every call if samplingPeriod = 0, else on
+  Timing: update(platform) takes a sample when one is due (every call if samplingPeriod = 0, else on
   the grid k * samplingPeriod, at the first call at or after the instant) and queues it; output(t)
   is the newest queued sample with sampleTime <= t - latency. With a period or a latency, call
   update() after every robot step. Noise: one draw of U[-a, a] per sensor per sample (also for
@@ -77,16 +79,16 @@ public:
   const vpSimProximitySensorsParams &getParams() const { return m_params; }
   unsigned int size() const { return m_n; }
 
-  /*! Takes a sample from the robot's current pose and target if one is due. */
-  void update(const vpRobotPandaSim &robot);
+  /*! Takes a sample from the platform's current pose and target if one is due. */
+  void update(const vpSimSensorPlatform &platform);
   /*! The output at time \p t (s): the newest sample at least \p latency old, or nullopt when none
       is old enough yet. Samples older than the output are dropped. */
   const std::optional<vpSimProximityScan> &output(double t);
-  /*! update(robot) then output(robot.getTime()). */
-  const std::optional<vpSimProximityScan> &read(const vpRobotPandaSim &robot);
+  /*! update(platform) then output(platform.getTime()). */
+  const std::optional<vpSimProximityScan> &read(const vpSimSensorPlatform &platform);
   /*! A noise-free, immediate sample of the current scene (does not touch the queue or the noise
       generator). */
-  vpSimProximityScan sampleNow(const vpRobotPandaSim &robot) const;
+  vpSimProximityScan sampleNow(const vpSimSensorPlatform &platform) const;
   /*! Empties the queue and reseeds the noise generator. */
   void reset();
 
@@ -94,7 +96,7 @@ public:
   void fillSnapshot(vpSceneSnapshot &snap) const;
 
 private:
-  void sample(const vpRobotPandaSim &robot, vpSimProximityScan &scan, std::mt19937 *rng) const;
+  void sample(const vpSimSensorPlatform &platform, vpSimProximityScan &scan, std::mt19937 *rng) const;
 
   vpSimProximitySensorsParams m_params;
   unsigned int m_n{0};

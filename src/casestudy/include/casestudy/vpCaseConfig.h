@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -58,6 +59,25 @@ struct vpCaseModelError {
   double d_scale{1.0};
 };
 
+/*! Where the estimated normal n^_T of the law comes from (issue 12: the paper's theta read four
+    ways). theta is the case's normal_error_deg, R_z the rotation about z of F_E.
+    - rotatedTrue: n^_T = R_z(theta) n_T, n_T the true current normal in F_E, at every step (the
+      literal reading of Section IV-B: a constant error epsilon = |n_T x n^_T| = |sin theta|);
+    - fixedDesired: n^_T = R_z(theta) n*_T, a constant in F_E, n*_T the true normal in F_E at the
+      desired pose (a system that only knows the normal it expects at the goal);
+    - fixedInBase: a constant in the robot base F_0, the true normal at the start turned by theta
+      about z_E of the initial pose, expressed in F_E at every step through the robot's measured
+      pose (a plane known once, in the world);
+    - fitted: R_z(theta) times the normal of the plane fitted to the measured readings with the
+      estimated extrinsics (vpProximityPlaneEstimator): no knowledge of the plane at all. */
+enum class vpNormalEstimate { rotatedTrue, fixedDesired, fixedInBase, fitted };
+/*! The names in files: "rotated_true", "fixed_desired", "fixed_in_base", "fitted". */
+const char *toString(vpNormalEstimate e);
+/*! The four names, in the order of the enum. */
+const std::vector<std::string> &vpNormalEstimateNames();
+/*! The value named \p name, or nullopt. */
+std::optional<vpNormalEstimate> parseNormalEstimate(const std::string &name);
+
 /*! One case of Section IV. */
 struct vpCaseDefinition {
   int id{0};               //!< 1..4 in the paper
@@ -66,6 +86,8 @@ struct vpCaseDefinition {
   /*! theta (deg): the estimated normal is n^_T = R_z(theta) n_T, n_T the true unit normal of the
       plane in F_E at each step, R_z about the z axis of F_E (Section IV-B). |theta| < 90. */
   double normal_error_deg{0.0};
+  /*! How theta is applied (key normal_estimate; default rotated_true). */
+  vpNormalEstimate normal_estimate{vpNormalEstimate::rotatedTrue};
   /*! Per array name; an array not listed has an exact estimated model. */
   std::vector<std::pair<std::string, vpCaseModelError>> model_errors;
 

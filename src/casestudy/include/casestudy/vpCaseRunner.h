@@ -5,6 +5,7 @@
 */
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -16,26 +17,14 @@
 #include <visp_proximity/sim/vpSimProximitySensors.h>
 
 #include <casestudy/vpCaseConfig.h>
-
-/*! How a run ended. Every status but Converged and NotConverged stops the run early, with the
-    robot brought to rest (zero velocity) and every CSV row written so far kept. */
-enum class vpRunStatus {
-  Converged,     //!< noise-free |e| below the threshold during the last hold seconds
-  NotConverged,  //!< ran the whole duration without meeting the convergence rule
-  Diverged,      //!< noise-free |e| > divergence_factor |e(0)|
-  TargetLost,    //!< a sensor saw nothing (no hit or beyond max range)
-  JointLimit,    //!< the robot reached a joint position limit
-  Singular,      //!< interaction matrix singular (eq. 21) or robot at a singularity
-  NonFinite,     //!< a NaN or inf appeared in a computed quantity
-  Collision      //!< a capsule of the arm (or the array's body) touches the target board
-};
-const char *toString(vpRunStatus s);
+#include <casestudy/vpCasePlant.h>
 
 /*! What to run: one case, one array, one law. */
 struct vpRunSpec {
   int caseId{1};
   std::string array{"minimal"};
   vpCaseLaw law{vpCaseLaw::classical};
+  vpCasePlantKind plant{vpCasePlantKind::bullet};  //!< the simulated Panda or the ideal end effector
   std::string csvPath;               //!< per-step CSV (README contract); empty: no CSV
   std::string snapshotPrefix;        //!< "<prefix>-initial.png" / "-final.png"; empty: none
   std::string videoPath;             //!< .avi video; empty: none
@@ -46,6 +35,10 @@ struct vpRunSpec {
   /*! Observer for benchmarks and tests: called with the robot after every physics step of the run,
       including the initial hold (latency) and the safe stop; must not change the run. */
   std::function<void(const vpRobotPandaSim &robot)> onPhysicsStep;
+  /*! When set and true at the start of a control step, the run stops there with status
+      Interrupted (the robot brought to rest, the CSV kept): the apps point it at the flag their
+      SIGINT / SIGTERM handler sets. */
+  const std::atomic<bool> *interrupt{nullptr};
 };
 
 /*! Summary of one run (a row of results/summary.csv). */
@@ -68,7 +61,7 @@ const char *toString(vpCaseLaw law);
 /*! "hit", "out of range", "no hit". */
 const char *toString(vpSimRangeStatus s);
 
-/*! Runs \p spec with \p cfg (already validated). Throws vpConfigError when the configuration
+/*! Runs \p spec with \p cfg (already validated): vpClosedLoop stepped to its end. Throws vpConfigError when the configuration
     cannot be set up physically (initial pose unreachable, target not seen at start): in that case
     no file is written. */
 vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec);

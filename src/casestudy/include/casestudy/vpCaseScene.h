@@ -6,6 +6,7 @@
 */
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,14 +23,17 @@
 class vpCaseScene
 {
 public:
-  /*! \throw vpConfigError when the model file cannot be loaded or the initial pose is not
+  /*! With \p withRobot (the Panda plant): loads the model file and solves the inverse kinematics
+      of the initial pose; without (the kinematic plant, predictions) the scene is only frames.
+      \throw vpConfigError when the model file cannot be loaded or the initial pose is not
       reachable (inverse kinematics fails or leaves the joint limits), naming the keys. */
-  explicit vpCaseScene(const vpCaseConfig &cfg);
+  explicit vpCaseScene(const vpCaseConfig &cfg, bool withRobot = true);
 
   /*! The servo library's array from a configured array and a set of (true or estimated) extrinsics. */
   static vpProximityArray makeArray(const vpCaseArrayConfig &array, const std::vector<vpCaseSensorExtrinsics> &ext);
 
-  const vpPandaModel &model() const { return m_model; }
+  bool hasRobot() const { return m_model.has_value(); }
+  const vpPandaModel &model() const { return *m_model; }  //!< only when hasRobot()
   const vpRobotPandaSimParams &robotParams() const { return m_robotParams; }
   const vpSimProximitySensorsParams &sensorParams() const { return m_sensorParams; }
   const vpHomogeneousMatrix &flMe() const { return m_flMe; }
@@ -38,7 +42,7 @@ public:
   double targetHeight() const { return m_height; }
   const vpHomogeneousMatrix &fMe_desired() const { return m_fMe_desired; }
   const vpHomogeneousMatrix &fMe_initial() const { return m_fMe_initial; }
-  const vpColVector &initialJoints() const { return m_q0; }
+  const vpColVector &initialJoints() const { return m_q0; }  //!< only when hasRobot()
 
   /*! Damped least-squares inverse kinematics of F_E from \p seed; returns false if it does not
       converge to 1e-9 (m, rad) within the joint limits. */
@@ -46,7 +50,7 @@ public:
                                 const vpHomogeneousMatrix &fMe_target, const vpColVector &seed, vpColVector &q);
 
 private:
-  vpPandaModel m_model;
+  std::optional<vpPandaModel> m_model;
   vpRobotPandaSimParams m_robotParams;
   vpSimProximitySensorsParams m_sensorParams;
   vpHomogeneousMatrix m_flMe, m_fMt, m_fMe_desired, m_fMe_initial;

@@ -30,8 +30,9 @@ public:
   void close();
   std::size_t columnCount() const { return m_columns; }
 
-  /*! The column names of a run with \p nSensors sensors (README contract). */
-  static std::vector<std::string> runColumns(int nSensors);
+  /*! The column names of a run with \p nSensors sensors (README contract); q_1..q_7 only
+      \p withJoints (the kinematic plant has no joints). */
+  static std::vector<std::string> runColumns(int nSensors, bool withJoints = true);
 
 private:
   std::FILE *m_file{nullptr};

@@ -1,0 +1,31 @@
+/*!
+  \file vpSimSensorPlatform.h
+  \brief What a simulated proximity array is mounted on: the simulated time, the pose of the
+  array's frame F_E in the world frame F_0, and ray casts against the world.
+*/
+#pragma once
+
+#include <optional>
+
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+/*!
+  \class vpSimSensorPlatform
+  \brief Interface that vpSimProximitySensors samples: the Bullet Panda (vpRobotPandaSim) and the
+  ideal velocity-resolved end effector (vpSimKinematicEndEffector) both implement it, so the same
+  sensor model (noise, sampling period, latency) runs on either.
+*/
+class vpSimSensorPlatform
+{
+public:
+  virtual ~vpSimSensorPlatform() = default;
+  /*! Simulated time (s). */
+  virtual double getTime() const = 0;
+  /*! Pose of F_E in F_0, written into \p fMe (no allocation). */
+  virtual void get_fMe(vpHomogeneousMatrix &fMe) const = 0;
+  /*! True when there is something a sensor ray can see. */
+  virtual bool hasTarget() const = 0;
+  /*! Closest hit of the ray fOrigin + s fDir, s in [0, length], against what sensor rays see
+      (the target board: never the robot). \p fOrigin, \p fDir (unit) in F_0. \return s (m). */
+  virtual std::optional<double> castSensorRay(const double *fOrigin, const double *fDir, double length) const = 0;
+};

@@ -1,0 +1,353 @@
+// The case-study closed loop, one control step per call: see vpClosedLoop.h and the README.
+#include <casestudy/vpClosedLoop.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <visp3/core/vpThetaUVector.h>
+
+#include <visp_proximity/vpProximityArray.h>
+#include <visp_proximity/vpProximityException.h>
+#include <visp_proximity/vpServoProximity.h>
+#include <visp_proximity/sim/vpSceneRenderer.h>
+
+#include <casestudy/vpCaseNormalEstimate.h>
+#include <casestudy/vpCaseScene.h>
+#include <casestudy/vpCsvLog.h>
+
+namespace K = vpProximityKernel;
+
+namespace
+{
+bool allFinite(const double *x, int n)
+{
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(x[i])) return false;
+  return true;
+}
+
+vpColVector column(const vpHomogeneousMatrix &M, int c)
+{
+  vpColVector v(3);
+  for (int r = 0; r < 3; ++r) v[r] = M[r][c];
+  return v;
+}
+}  // namespace
+
+struct vpClosedLoop::Impl {
+  const vpCaseConfig cfg;
+  const vpRunSpec spec;
+  const vpProximityArray trueArray, estArray;
+  const unsigned int N;
+  const vpCaseScene scene;
+  std::unique_ptr<vpCasePlant> plant;
+  vpServoProximity task;
+  vpColVector deltaStar;
+  vpColVector fNormal;  // the board's unit normal in F_0 (+z of F_T)
+  std::unique_ptr<vpCaseNormalEstimate> normalEstimate;
+
+  vpCsvLog log;
+  vpSceneRenderer renderer;
+  std::unique_ptr<vpSceneVideoWriter> video;
+  vpSceneSnapshot snap, collisionSnap;
+  vpSimProximityScan truthScan;
+  vpHomogeneousMatrix tMf;
+
+  int physicsPerControl{0}, nControl{0}, videoEvery{1};
+  int k{0};
+  bool over{false}, stopped{false};
+
+  vpColVector delta, deltaTrue, nT, nHat, v, q;
+  vpHomogeneousMatrix fMe;  // refilled in place at each control step
+  vpThetaUVector tu;
+  K::Reduced trueReduced;
+  K::Mat36 Ltrue;
+  K::Gershgorin gersh;
+  K::VecN deltaTrueK, deltaStarK;
+  K::Vec3 eTrue;
+  double row[3 * 16 + 64];
+
+  vpRunResult res;
+  double lastAbove{0.0};  // last time max_i |e_true_i| >= threshold (set at the first logged row)
+
+  Impl(const vpCaseConfig &c, const vpRunSpec &s)
+    : cfg(c), spec(s), trueArray(vpCaseScene::makeArray(c.array(s.array), c.array(s.array).sensors)),
+      estArray(vpCaseScene::makeArray(c.array(s.array), c.caseById(s.caseId).estimatedExtrinsics(c.array(s.array)))),
+      N(trueArray.size()), scene(c, s.plant == vpCasePlantKind::bullet),
+      plant(vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)), task(estArray), fNormal(column(scene.fMt(), 2)),
+      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7), deltaTrueK(N), deltaStarK(N)
+  {
+  }
+
+  void stop(vpRunStatus st, const std::string &why)
+  {
+    res.status = st;
+    res.message = why;
+    stopped = over = true;
+  }
+  void snapshot()
+  {
+    plant->fillSnapshot(snap);       // arm (or the array's body), target, F_E (clears the rays)
+    plant->sensors().fillSnapshot(snap);  // the rays of the last scan
+  }
+  std::string at(double t) const { return " at t = " + std::to_string(t) + " s"; }
+  bool controlStep();
+};
+
+vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : m(std::make_unique<Impl>(cfg, spec))
+{
+  Impl &I = *m;
+  I.res.spec = spec;
+  const vpCaseDefinition &caseDef = cfg.caseById(spec.caseId);
+  const double theta = caseDef.normal_error_deg * M_PI / 180.0;  // n^_T = R_z(theta) n_T (Section IV-B)
+
+  I.task.setLambda(cfg.control.lambda);
+  I.task.setControlLaw(spec.law == vpCaseLaw::classical ? vpServoProximity::CLASSICAL_PSEUDO_INVERSE
+                                                        : vpServoProximity::NEW_GENERALIZED_INVERSE);
+  I.task.setInteractionMatrixType(cfg.control.interaction == vpCaseInteraction::desired ? vpServoProximity::DESIRED
+                                                                                          : vpServoProximity::CURRENT);
+  I.deltaStar = I.trueArray.desiredReadings(cfg.desired_distance_m);
+  I.task.setDesiredReadings(I.deltaStar);
+  for (unsigned int i = 0; i < I.N; ++i) I.deltaStarK[i] = I.deltaStar[i];
+
+  // The readings at the start must all hit the target: otherwise the configuration is wrong,
+  // and nothing is written.
+  vpSimProximitySensors &sensors = I.plant->sensors();
+  {
+    const vpSimProximityScan start = sensors.sampleNow(I.plant->platform());
+    I.res.initialReadings.assign(I.N, 0.0);
+    for (unsigned int i = 0; i < I.N; ++i) {
+      if (start.readings[i].status != vpSimRangeStatus::Hit)
+        throw vpConfigError(cfg.source_name + ": sensor " + std::to_string(i + 1) + " of array '" + spec.array +
+                            "' does not see the target at the initial pose (" + toString(start.readings[i].status) +
+                            "; keys initial.*, robot.q0_rad, scene.target.*, sensors.max_range_m)");
+      I.res.initialReadings[i] = *start.readings[i].trueDistance;
+    }
+  }
+  sensors.update(I.plant->platform());
+
+  // n*_T: the true normal in F_E at the desired pose; the initial pose is where the plant starts.
+  vpHomogeneousMatrix fMe0;
+  I.plant->get_fMe(fMe0);
+  const vpColVector nDesired = I.scene.fMe_desired().getRotationMatrix().t() * I.fNormal;
+  I.normalEstimate = std::make_unique<vpCaseNormalEstimate>(caseDef.normal_estimate, theta, I.estArray, nDesired, fMe0,
+                                                            I.fNormal);
+
+  if (!spec.csvPath.empty())
+    I.log.open(spec.csvPath, vpCsvLog::runColumns(static_cast<int>(I.N), I.plant->hasJoints()));
+  I.tMf = I.scene.fMt().inverse();
+  if (!spec.videoPath.empty()) {
+    I.video = std::make_unique<vpSceneVideoWriter>(I.renderer);
+    if (!I.video->open(spec.videoPath, spec.videoFps, cv::Size(960, 720)))
+      throw std::runtime_error("cannot write video: " + I.video->lastError());
+  }
+  if (!spec.snapshotPrefix.empty()) {
+    sensors.output(I.plant->time());
+    I.snapshot();
+    if (!I.renderer.writePng(I.snap, spec.snapshotPrefix + "-initial.png"))
+      throw std::runtime_error("cannot write snapshot: " + I.renderer.lastError());
+  }
+
+  I.physicsPerControl = static_cast<int>(std::lround(cfg.control.period_s / cfg.robot.physics_dt_s));
+  I.nControl = static_cast<int>(std::floor(cfg.control.duration_s / cfg.control.period_s + 1e-9)) + 1;
+  I.videoEvery = std::max(1, static_cast<int>(std::lround(1.0 / (spec.videoFps * cfg.control.period_s))));
+  I.res.minCriterion = std::numeric_limits<double>::infinity();
+  I.res.minLambdaMin = std::numeric_limits<double>::infinity();
+}
+
+vpClosedLoop::~vpClosedLoop() = default;
+
+vpCasePlant &vpClosedLoop::plant() { return *m->plant; }
+
+bool vpClosedLoop::step()
+{
+  Impl &I = *m;
+  if (I.over) return false;
+  if (I.k >= I.nControl) {
+    I.over = true;
+    return false;
+  }
+  const bool more = I.controlStep();
+  ++I.k;
+  if (!more) I.over = true;
+  return more && I.k < I.nControl;
+}
+
+// One control step at t = k T; false when the run ends at this step.
+bool vpClosedLoop::Impl::controlStep()
+{
+  const double t = k * cfg.control.period_s;
+  if (spec.interrupt && spec.interrupt->load(std::memory_order_relaxed)) {
+    stop(vpRunStatus::Interrupted, "interrupted" + at(t));
+    return false;
+  }
+  vpSimProximitySensors &sensors = plant->sensors();
+  // 1. Sensors: the measured scan (noise, sampling, latency) and the current truth. A sensor
+  //    that sees nothing stops the run (before the row, which would be incomplete).
+  const std::optional<vpSimProximityScan> &scan = sensors.output(plant->time());
+  if (!scan) {  // latency: no sample old enough yet; hold the robot still
+    plant->run(nullptr, physicsPerControl, false);
+    return true;
+  }
+  // The truth at this instant: the scan's own noise-free readings when it was sampled now (no
+  // latency, sample due), else a fresh noise-free cast (same rays, same pose: same numbers).
+  const bool scanIsNow = std::fabs(scan->sampleTime - plant->time()) < 1e-9;
+  if (!scanIsNow) truthScan = sensors.sampleNow(plant->platform());
+  const vpSimProximityScan &truth = scanIsNow ? *scan : truthScan;
+  for (unsigned int i = 0; i < N; ++i) {
+    const vpSimRangeStatus st = scan->readings[i].status != vpSimRangeStatus::Hit ? scan->readings[i].status
+                                                                                  : truth.readings[i].status;
+    if (st != vpSimRangeStatus::Hit) {
+      stop(vpRunStatus::TargetLost, "sensor " + std::to_string(i + 1) + ": " + toString(st) + at(t));
+      return false;
+    }
+  }
+  for (unsigned int i = 0; i < N; ++i) {
+    delta[i] = *scan->readings[i].measured;
+    deltaTrue[i] = *truth.readings[i].trueDistance;
+    deltaTrueK[i] = deltaTrue[i];
+  }
+  if (spec.perturbReadings) spec.perturbReadings(t, delta);
+  if (!allFinite(delta.data, static_cast<int>(N))) {
+    stop(vpRunStatus::NonFinite, "non-finite measured reading" + at(t));
+    return false;
+  }
+  // 2. True normal in F_E (toward the sensors) and its estimate n^_T. The board's normal n_0 in
+  //    F_0 is fixed; in F_E it is fRe^T n_0.
+  plant->get_fMe(fMe);
+  for (int r = 0; r < 3; ++r) nT[r] = fMe[0][r] * fNormal[0] + fMe[1][r] * fNormal[1] + fMe[2][r] * fNormal[2];
+  {
+    std::string why;
+    if (!normalEstimate->estimate(nT, fMe, delta, nHat, &why)) {
+      stop(vpRunStatus::Singular, "fitted plane: " + why + at(t));
+      return false;
+    }
+  }
+
+  // 3. Control law (eq. 12 or 20) on the estimated model with the measured readings.
+  try {
+    task.computeControlLaw(delta, nHat, v);
+  } catch (const vpProximityException &ex) {
+    // l ~ 0 (eq. 21): singular; a sensor axis parallel to / facing away from the estimated plane:
+    // the target is lost for the model; anything else is a non-finite or invalid quantity.
+    const int code = ex.getCode();
+    const vpRunStatus st = code == vpProximityException::degenerateGeometry ? vpRunStatus::Singular
+                           : code == vpProximityException::sensorNotFacing  ? vpRunStatus::TargetLost
+                                                                            : vpRunStatus::NonFinite;
+    stop(st, std::string("control law at t = ") + std::to_string(t) + " s: " + ex.getStringMessage());
+    return false;
+  }
+  // 4. Criterion: closed-loop matrix of the law in use, true L_e times the inverse used (eq. 14, 28-29).
+  const K::Vec3 nTk(nT[0], nT[1], nT[2]);
+  if (K::reduce(trueArray.geometry(), deltaTrueK, nTk, trueReduced) != K::Status::Ok) {
+    stop(vpRunStatus::Singular, "true interaction matrix degenerate" + at(t));
+    return false;
+  }
+  // reduce() does not test the rank: the true L is singular when |l| of eq. (21) is below the
+  // library's relative threshold (the true hit points collinear), as the law tests for L^.
+  {
+    double lScale = 0.0;
+    const double lTrue = K::lValue(trueReduced, &lScale);
+    if (!(std::fabs(lTrue) >= K::kMinRelativeL * lScale) || !(lScale > 0.0)) {
+      stop(vpRunStatus::Singular, "true interaction matrix singular (eq. 21: l = " + std::to_string(lTrue) + ")" + at(t));
+      return false;
+    }
+  }
+  K::interaction(trueReduced, Ltrue);
+  const K::Mat3 M = Ltrue * task.inverse();
+  K::gershgorin(M, gersh);
+  K::taskError(trueArray.geometry(), deltaTrueK, deltaStarK, eTrue);
+
+  // 5. Log the row.
+  if (plant->hasJoints()) plant->getJoints(q);
+  tu.buildFrom(fMe);
+  const K::Vec3 &e = task.e();
+  int c = 0;
+  row[c++] = t;
+  for (int i = 0; i < 3; ++i) row[c++] = e[i];
+  for (int i = 0; i < 3; ++i) row[c++] = eTrue[i];
+  for (int i = 0; i < 6; ++i) row[c++] = v[i];
+  for (unsigned int i = 0; i < N; ++i) row[c++] = delta[i];
+  for (unsigned int i = 0; i < N; ++i) row[c++] = deltaTrue[i];
+  for (int i = 0; i < 3; ++i) row[c++] = nT[i];
+  for (int i = 0; i < 3; ++i) row[c++] = nHat[i];
+  row[c++] = vpCaseNormalEstimate::angleDeg(nT, nHat);
+  row[c++] = gersh.criterion;
+  row[c++] = gersh.lambdaMin;
+  if (plant->hasJoints())
+    for (int i = 0; i < 7; ++i) row[c++] = q[i];
+  for (int i = 0; i < 3; ++i) row[c++] = fMe[i][3];
+  for (int i = 0; i < 3; ++i) row[c++] = tu[i];
+  if (!allFinite(row, c)) {
+    stop(vpRunStatus::NonFinite, "non-finite value" + at(t));
+    return false;
+  }
+  if (log.isOpen()) {
+    log.add(row, c);
+    log.endRow();
+  }
+  ++res.steps;
+  res.tEnd = t;
+  res.finalErrorTrue = eTrue.norm();
+  if (res.steps == 1) {
+    // e(0) is the first logged row's (with a latency, the first delayed sample's); the hold rule
+    // counts from it: a run that starts below the threshold has converged from its first row.
+    res.initialErrorTrue = res.finalErrorTrue;
+    lastAbove = t - cfg.control.period_s;
+  }
+  res.minCriterion = std::min(res.minCriterion, gersh.criterion);
+  res.minLambdaMin = std::min(res.minLambdaMin, gersh.lambdaMin);
+  if (eTrue.cwiseAbs().maxCoeff() >= cfg.stop.convergence_threshold_m) lastAbove = t;
+  if (video && k % videoEvery == 0) {
+    snapshot();
+    video->add(snap);
+  }
+
+  // 6. Collision of the arm (or the array's body) with the board (the simulated contact dynamics
+  //    are off by default: touching the target is a fault of the run, not part of the task).
+  plant->fillSnapshot(collisionSnap);
+  if (const int hit = vpCapsuleTouchingBoard(collisionSnap, tMf, scene.targetWidth(), scene.targetHeight()); hit >= 0) {
+    stop(vpRunStatus::Collision,
+         "capsule of link " + std::to_string(collisionSnap.capsules[hit].link) + " touches the target board" + at(t));
+    return false;
+  }
+  // 7. Divergence rule, then the convergence rule when the run may end early.
+  if (res.finalErrorTrue > cfg.stop.divergence_factor * std::max(res.initialErrorTrue, 1e-3)) {
+    stop(vpRunStatus::Diverged, "noise-free |e| = " + std::to_string(res.finalErrorTrue) + " m > " +
+                                    std::to_string(cfg.stop.divergence_factor) + " |e(0)|" + at(t));
+    return false;
+  }
+  if (cfg.stop.end_on_convergence && t - lastAbove >= cfg.stop.convergence_hold_s + 1e-9) return false;
+  if (k == nControl - 1) return false;  // the last row is logged; no command after it
+
+  // 8. The velocity of F_E in F_E, held by the plant for one control period.
+  if (const std::optional<vpCaseStop> fault = plant->run(&v, physicsPerControl, true)) {
+    stop(fault->status, fault->message);
+    return false;
+  }
+  return true;
+}
+
+vpRunResult vpClosedLoop::finish()
+{
+  Impl &I = *m;
+  // Safe stop: zero velocity, let the arm come to rest.
+  I.plant->run(nullptr, I.physicsPerControl, false);
+  vpRunResult &res = I.res;
+  if (!I.stopped) {
+    const bool held = res.steps > 0 && res.tEnd - I.lastAbove >= I.cfg.stop.convergence_hold_s - 1e-9;
+    res.status = held ? vpRunStatus::Converged : vpRunStatus::NotConverged;
+    res.message = held ? "noise-free task error below threshold for the last hold time" : "duration elapsed";
+  }
+  if (res.steps > 0 && I.lastAbove < res.tEnd) res.timeToConverge = I.lastAbove + I.cfg.control.period_s;
+  if (res.steps == 0) res.minCriterion = res.minLambdaMin = 0.0;
+  if (!I.spec.snapshotPrefix.empty()) {
+    I.plant->sensors().output(I.plant->time());
+    I.snapshot();
+    if (!I.renderer.writePng(I.snap, I.spec.snapshotPrefix + "-final.png"))
+      throw std::runtime_error("cannot write snapshot: " + I.renderer.lastError());
+  }
+  I.log.close();
+  return res;
+}
