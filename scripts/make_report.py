@@ -47,6 +47,78 @@ def norm3(d, prefix, k):
     return math.sqrt(sum(d[f"{prefix}{i}"][k] ** 2 for i in (1, 2, 3)))
 
 
+READINGS = (
+    ("rotated_true", "n^_T = R_z(theta) n_T from the true current normal at every step (the default)"),
+    ("fixed_desired", "n^_T = R_z(theta) n*_T, constant in F_E (n*_T: true normal at the desired pose)"),
+    ("fixed_in_base", "the true normal at the start turned by theta about z_E, held constant in the base"),
+    ("fitted", "R_z(theta) times the plane fitted to the measured readings with the estimated extrinsics"),
+)
+
+
+def normal_readings_section(res):
+    """The 16 runs under each reading of theta (scripts/normal_readings.sh), case IV's claims per reading."""
+    base = os.path.join(res, "normal_estimate")
+    if not os.path.isdir(base):
+        return []
+    out = ["## Where the estimated normal comes from: the 16 runs under four readings of theta", "",
+           "`scripts/normal_readings.sh` runs the 16 cases with `cases[*].normal_estimate` set to each reading, "
+           "everything else as `config/paper.yaml` (cases I and III have theta = 0, so only the origin of the "
+           "normal differs there). 'normal error' is the range of `normal_error_deg` (the angle between n_T and "
+           "n^_T) over the run.", ""]
+    verdict_rows = []
+    for reading, text in READINGS:
+        path = os.path.join(base, reading, "summary.csv")
+        if not os.path.exists(path):
+            continue
+        with open(path, newline="") as f:
+            summary = {(int(r["case"]), r["array"], r["law"]): r for r in csv.DictReader(f)}
+        out += [f"### `{reading}`: {text}", "",
+                "| case | array | law | status | t_end | min criterion | min lambda_m | normal error (deg) |",
+                "|---|---|---|---|---|---|---|---|"]
+        for (case, arr, law), srow in sorted(summary.items()):
+            d = os.path.join(base, reading, f"case{case}-{arr}-{law}.csv")
+            err = "-"
+            if os.path.exists(d):
+                ne = read_csv(d).get("normal_error_deg", [])
+                if ne:
+                    err = f"{min(ne):.3g} - {max(ne):.3g}"
+            out.append(f"| {case} | {arr} | {law} | {srow['status']} | {fmt(float(srow['t_end_s']), ' s')} | "
+                       f"{fmt(float(srow['min_criterion'] or 'nan'))} | "
+                       f"{fmt(float(srow['min_lambda_min'] or 'nan'))} | {err} |")
+        out.append("")
+        for arr in ARRAYS:
+            c, n = summary.get((4, arr, "classical")), summary.get((4, arr, "new"))
+            if not c or not n:
+                continue
+            cc, nc = float(c["min_criterion"] or "nan"), float(n["min_criterion"] or "nan")
+            fails = c["status"] != "converged"
+            how = c["status"] if c["status"] in ("converged", "not-converged") else \
+                f"{c['status']} at t = {float(c['t_end_s']):.2f} s"
+            # Unstable or slow: the noise-free |e| over the last 2 s of the classical run.
+            trend = "-"
+            dpath = os.path.join(base, reading, f"case4-{arr}-classical.csv")
+            if os.path.exists(dpath):
+                d = read_csv(dpath)
+                k1 = len(d["t"]) - 1
+                k0 = max(0, next((k for k, t in enumerate(d["t"]) if t >= d["t"][k1] - 2.0), 0))
+                e0, e1 = norm3(d, "e_true_", k0), norm3(d, "e_true_", k1)
+                trend = (f"{1e3 * e0:.3g} -> {1e3 * e1:.3g} mm, "
+                         f"{'growing' if e1 > e0 else 'decreasing'}; min over the run "
+                         f"{1e3 * min(norm3(d, 'e_true_', k) for k in range(k1 + 1)):.3g} mm")
+            verdict_rows.append(f"| `{reading}` | {arr} | {'yes' if cc < 0 else 'no'} ({fmt(cc)}) | "
+                                f"{'yes' if fails else 'no'} ({how}) | {trend} | "
+                                f"{'yes' if nc > 0 and n['status'] == 'converged' else 'no'} "
+                                f"({n['status']}, {fmt(nc)}) |")
+    if verdict_rows:
+        out += ["### Case IV's claims under each reading", "",
+                "The paper: the classical law's criterion is clearly violated and the classical law fails (Fig. 7); "
+                "the new law is stable and converges.", "",
+                "| reading | array | classical: criterion < 0 (min) | classical does not converge in the run (status) | "
+                "classical: noise-free \\|e\\| over the last 2 s | new: criterion > 0 and converges |",
+                "|---|---|---|---|---|---|"] + verdict_rows + [""]
+    return out
+
+
 def main():
     res = sys.argv[1] if len(sys.argv) > 1 else "results"
     summary_path = os.path.join(res, "summary.csv")
@@ -156,6 +228,7 @@ def main():
         with open(smap) as f:
             out += [line.rstrip() for line in f if not line.startswith("vpprox_stability_map:")]
         out += ["```", "", "![stability_map.png](figures/stability_map.png)", ""]
+    out += normal_readings_section(res)
     notes = os.path.join(root, "docs", "differences.md")
     if os.path.exists(notes):
         out += ["## Differences from the paper and their likely causes", ""]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One command: install dependencies, build, run the paper's 16 case-study runs (4 cases x
-# {minimal, redundant} x {classical, new}), plot them and write results/REPORT.md.
+# {minimal, redundant} x {classical, new}), the same 16 under the four readings of the normal error
+# (scripts/normal_readings.sh), plot them and write results/REPORT.md.
 #   scripts/reproduce.sh                  # everything, results in results/
 #   RESULTS=out scripts/reproduce.sh      # another output folder
 #   RENDER=0 scripts/reproduce.sh         # no scene snapshots
@@ -17,6 +18,7 @@ render_opt=()
 [ "$RENDER" = "1" ] && render_opt=(--render)
 [ -n "${VIDEO:-}" ] && render_opt+=(--video "$VIDEO")
 "$BUILD_DIR/apps/vpprox_case" --all --config "$root/config/paper.yaml" --output "$RESULTS" "${render_opt[@]}"
+BUILD_DIR="$BUILD_DIR" "$root/scripts/normal_readings.sh" "$RESULTS"
 "$BUILD_DIR/apps/vpprox_stability_map" --config "$root/config/paper.yaml" --output "$RESULTS" | tee "$RESULTS/stability_map.txt"
 /usr/bin/python3 "$root/scripts/plot_results.py" "$RESULTS"
 /usr/bin/python3 "$root/scripts/make_report.py" "$RESULTS"

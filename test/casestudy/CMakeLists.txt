@@ -8,3 +8,5 @@ vpprox_add_gtest(test_casestudy_app TIMEOUT 60 SOURCES test_app.cpp LIBS casestu
 # The executable under test: its path, and built before the test.
 target_compile_definitions(test_casestudy_app PRIVATE VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>")
 add_dependencies(test_casestudy_app vpprox_case)
+# The four readings of the normal error (issue 12).
+vpprox_add_gtest(test_casestudy_normal_estimate TIMEOUT 60 SOURCES testNormalEstimate.cpp LIBS casestudy)
