@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Writes results/REPORT.md: per case, the paper's claim beside what our simulation measured.
 
-Usage: /usr/bin/python3 scripts/make_report.py [results_dir]
+Usage: /usr/bin/python3 scripts/make_report.py [results_dir]      (default: results; --help for the options)
 
 Reads results/summary.csv and the per-run CSV files (README contract). Every verdict below is
 computed from those files; nothing is typed in by hand except the paper's claims and the
 explanations of known differences (docs/differences.md, included verbatim when present).
 """
+import argparse
 import csv
 import math
 import os
@@ -119,13 +120,36 @@ def normal_readings_section(res):
     return out
 
 
-def main():
-    res = sys.argv[1] if len(sys.argv) > 1 else "results"
-    summary_path = os.path.join(res, "summary.csv")
-    if not os.path.exists(summary_path):
-        sys.exit(f"make_report: {summary_path} not found: run the case-study executable first")
-    with open(summary_path, newline="") as f:
-        summary = {(int(r["case"]), r["array"], r["law"]): r for r in csv.DictReader(f)}
+def parse_args(argv):
+    p = argparse.ArgumentParser(
+        prog="make_report.py",
+        description="Writes <results>/REPORT.md: per case, the paper's claim beside what the runs measured "
+                    "(summary.csv, the per-run CSV files, stability_map.txt, normal_estimate/, and the "
+                    "figures of scripts/plot_results.py when present).",
+        epilog="Exit status: 0 written; 2 bad arguments, a missing folder, or no readable summary.csv "
+               "(nothing written).")
+    p.add_argument("results", nargs="?", default="results",
+                   help="results folder of vpprox_case (default: results)")
+    a = p.parse_args(argv)
+    if not os.path.isdir(a.results):
+        p.error(f"results folder '{a.results}' does not exist or is not a folder "
+                "(run build/apps/vpprox_case --all -o <folder> first)")
+    summary_path = os.path.join(a.results, "summary.csv")
+    if not os.path.isfile(summary_path):
+        p.error(f"{summary_path} not found: run the case-study executable first")
+    try:
+        with open(summary_path, newline="") as f:
+            a.summary = {(int(r["case"]), r["array"], r["law"]): r for r in csv.DictReader(f)}
+    except (OSError, csv.Error, KeyError, TypeError, ValueError) as ex:
+        p.error(f"{summary_path}: not a summary of vpprox_case ({ex.__class__.__name__}: {ex})")
+    if not a.summary:
+        p.error(f"{summary_path} has no run")
+    return a
+
+
+def main(argv=None):
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    res, summary = args.results, args.summary
     runs = {}
     for key in summary:
         p = os.path.join(res, f"case{key[0]}-{key[1]}-{key[2]}.csv")

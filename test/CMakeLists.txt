@@ -22,3 +22,11 @@ add_subdirectory(install)
 if(VPPROX_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# scripts/plot_results.py (issue 19, item 4): renders the paper-layout figures from a small synthetic
+# results folder (README CSV contract) and checks the files, their size at the given dpi, that they
+# are not blank, --help and the refusals. Needs Debian's python3-matplotlib (scripts/setup.sh); the
+# python3 first on PATH may be another interpreter, hence the absolute path.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME scripts_plot_results COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_plot_results.py)
+  set_tests_properties(scripts_plot_results PROPERTIES TIMEOUT 600)
+endif()
