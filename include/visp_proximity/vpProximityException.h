@@ -20,10 +20,12 @@ public:
     badDimension = 1000,   //!< a vector or matrix of the wrong size
     invalidNormal,         //!< surface normal zero, not unit or not finite
     sensorNotFacing,       //!< n_T . n_Si >= -eps: a sensor axis parallel to, or facing away from, the plane
-    degenerateGeometry,    //!< l (eq. 21) close to 0: the interaction matrix is singular
+    degenerateGeometry,    //!< l (eq. 21) close to 0: the interaction matrix (or the task Jacobian) is singular
     badCombination,        //!< C is not 3xN or not full rank
     badParameter,          //!< a gain, distance or extrinsic parameter out of range or not finite
-    noIntersection         //!< a sensor ray does not hit the plane
+    noIntersection,        //!< a sensor ray does not hit the plane
+    axisNotUnit,           //!< a sensor axis n_S is not a unit vector
+    noFacingPlane          //!< the sensor axes cannot all face one plane (0 in the convex hull of the axes)
   };
   vpProximityException(int errorCode, const std::string &msg) : vpException(errorCode, msg) {}
 };

@@ -11,7 +11,7 @@
 
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/vpThinFieldSensor.h>
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityTypes.h>
 
 /*!
   \brief A plane fitted to the hit points of the array, in F_E.
@@ -105,14 +105,14 @@ public:
   static const char *toString(Status s);
 
   unsigned int size() const { return static_cast<unsigned int>(m_n); }  //!< N
-  const vpProximityKernel::Mat3N &origins() const { return m_origins; }  //!< S_i (columns, F_E, m)
-  const vpProximityKernel::Mat3N &axes() const { return m_axes; }        //!< n_Si (columns, F_E, unit)
+  const vpProximity::Mat3N &origins() const { return m_origins; }  //!< S_i (columns, F_E, m)
+  const vpProximity::Mat3N &axes() const { return m_axes; }        //!< n_Si (columns, F_E, unit)
 
 private:
-  Status fit(const vpColVector &delta, vpProximityKernel::Vec3 &n, double &D, double &residual,
+  Status fit(const vpColVector &delta, vpProximity::Vec3 &n, double &D, double &residual,
              double &kappa, int &bad) const;
 
   int m_n{0};
-  vpProximityKernel::Mat3N m_origins;
-  vpProximityKernel::Mat3N m_axes;
+  vpProximity::Mat3N m_origins;
+  vpProximity::Mat3N m_axes;
 };

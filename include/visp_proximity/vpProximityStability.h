@@ -9,15 +9,21 @@
 #include <visp3/core/vpMatrix.h>
 
 #include <visp_proximity/vpProximityArray.h>
+#include <visp_proximity/vpProximityTypes.h>
+#include <visp_proximity/vpServoProximity.h>
 
 /*! One model of the task: an array (extrinsics, C), the readings and the unit normal in F_E.
     The true model uses the true extrinsics, noise-free readings and the true normal; the
-    estimated model the estimated extrinsics, the measured readings and the estimated normal. */
+    estimated model the estimated extrinsics, the measured readings and the estimated normal.
+    The model holds the array by value: copies of a vpProximityArray share its immutable
+    description, so the model never refers to an array that no longer exists. */
 struct vpProximityModel {
-  const vpProximityArray &array;
+  vpProximityArray array;
   vpColVector delta;
   vpColVector eN_T;
 };
+
+struct vpProximityStabilityWorkspace;
 
 /*! Result of the analysis of one closed-loop matrix M. */
 struct vpStabilityResult {
@@ -37,6 +43,44 @@ struct vpStabilityResult {
 class vpProximityStability
 {
 public:
+  /*! Outcome of evaluate(). */
+  enum Status {
+    OK,                        //!< M, the Gershgorin analysis and lambda_m written
+    TRUE_SINGULAR,             //!< true L_e singular: |l| of eq. (21) below kMinRelativeL * l_scale (lTrue, lTrueScale)
+    ESTIMATED_SINGULAR,        //!< estimated L^_e singular (eq. (21), lEst)
+    TRUE_NOT_FACING,           //!< a true sensor axis does not face the true plane (badSensor)
+    ESTIMATED_NOT_FACING,      //!< an estimated sensor axis does not face the estimated plane (badSensor)
+    TRUE_INVALID_NORMAL,       //!< n_T not finite or not unit (kNormalUnitTolerance)
+    ESTIMATED_INVALID_NORMAL,  //!< n^_T not finite or not unit
+    NON_FINITE,                //!< a reading (badSensor) or an entry of M is not finite
+    BAD_DIMENSION              //!< readings not of size N, normals not of size 3
+  };
+  static const char *toString(Status s);
+
+  /*! The closed loop of the law in use at one instant, without heap allocation and without
+      throwing: M = L_e(true) L^^, L^^ the inverse the law used (eq. (14); eq. (28) for L^+^ =
+      P^ L^-^, eq. (29) for L^-^), then the Gershgorin analysis of its symmetric part (eq. (16)-(18)).
+      \param trueArray, deltaTrue, nTrue  the true model: true extrinsics, noise-free readings (N),
+      true unit normal in F_E (toward the sensors);
+      \param inverseUsed the 6x3 inverse the law used at this step (vpServoProximity::inverse(), or
+      getCartesianInverse() after a joint-space step), so that the law's work is not redone.
+      Fills \p ws (trueReduced, Ltrue, lTrue, lTrueScale, M, analysis; badSensor on a sensor fault)
+      and returns its status (also ws.status). The operations are those of the runner's criterion:
+      reduce (eq. (8)/(11)), the eq. (21) test, L_e (eq. (7)/(10)), M = L_e inverseUsed, gershgorin. */
+  static Status evaluate(const vpProximityArray &trueArray, const vpColVector &deltaTrue, const vpColVector &nTrue,
+                         const vpProximity::Mat63 &inverseUsed, vpProximityStabilityWorkspace &ws);
+  /*! Same with the inverse of the task \p task's last Cartesian step (task.inverse()). */
+  static Status evaluate(const vpProximityArray &trueArray, const vpColVector &deltaTrue, const vpColVector &nTrue,
+                         const vpServoProximity &task, vpProximityStabilityWorkspace &ws);
+  /*! Same, computing the estimated inverse: the estimated model (\p estArray, readings \p deltaEst,
+      normal \p nHatEst) gives L^-^ and L^+^ (eq. (19)-(21)) with the operations of
+      vpServoProximity's control step (the same bits as its inverse() at CURRENT), and \p law
+      selects the one in M. Also fills ws.estReduced, ws.Lminus, ws.Lplus, ws.lEst. */
+  static Status evaluate(const vpProximityArray &trueArray, const vpProximityArray &estArray,
+                         const vpColVector &deltaTrue, const vpColVector &nTrue, const vpColVector &deltaEst,
+                         const vpColVector &nHatEst, vpServoProximity::vpControlLaw law,
+                         vpProximityStabilityWorkspace &ws);
+
   /*! M_p = L P^ L^-^ (eq. (28)): classical law, L^+^ = P^ L^-^. */
   static vpMatrix closedLoopClassical(const vpProximityModel &trueModel, const vpProximityModel &estimated);
   /*! M_n = L L^-^ (eq. (29)): new law. */
@@ -53,4 +97,33 @@ public:
   static vpStabilityResult gershgorinClassical(const vpProximityModel &trueModel, const vpProximityModel &estimated);
   /*! Closed-form criterion of eq. (37)-(38) (new law). */
   static vpStabilityResult gershgorinNew(const vpProximityModel &trueModel, const vpProximityModel &estimated);
+};
+
+/*!
+  \brief The data of vpProximityStability::evaluate (the arrays are the model): every quantity of
+  one evaluation, fixed size, reused from step to step without heap allocation.
+
+  \code
+  vpProximityStabilityWorkspace ws;                       // once
+  task.computeControlLaw(delta, nhat_T, v);                // the law on the estimated model
+  if (vpProximityStability::evaluate(trueArray, deltaTrue, n_T, task, ws) == vpProximityStability::OK)
+    log(ws.criterion(), ws.lambdaMin());                   // eq. (18), eq. (16)
+  \endcode
+*/
+struct vpProximityStabilityWorkspace {
+  vpProximityStability::Status status{vpProximityStability::BAD_DIMENSION};  //!< of the last evaluate()
+  vpProximity::Reduced trueReduced;                               //!< true beta_i, m_beta_i, n_T (eq. (8)/(11))
+  vpProximity::Mat36 Ltrue{vpProximity::Mat36::Zero()};           //!< true L_e (eq. (7)/(10))
+  double lTrue{0.0};                                              //!< l of the true model (eq. (20))
+  double lTrueScale{0.0};                                         //!< its scale l_scale (see kMinRelativeL)
+  vpProximity::Reduced estReduced;                                //!< estimated model (full evaluate only)
+  vpProximity::Mat63 Lminus{vpProximity::Mat63::Zero()};          //!< L^-^ (eq. (20), full evaluate only)
+  vpProximity::Mat63 Lplus{vpProximity::Mat63::Zero()};           //!< L^+^ = P^ L^-^ (eq. (19), full evaluate only)
+  double lEst{0.0};                                               //!< l^ (eq. (20), full evaluate only)
+  vpProximity::Mat3 M{vpProximity::Mat3::Zero()};                 //!< closed-loop matrix (eq. (14), (28)/(29))
+  vpProximity::Gershgorin analysis;                               //!< Msym, O_i, rho_i, criterion, lambda_m (eq. (16)-(18))
+  int badSensor{-1};                                              //!< sensor at fault (0-based), -1 if none
+
+  double criterion() const { return analysis.criterion; }  //!< min(O_i - rho_i), eq. (18)
+  double lambdaMin() const { return analysis.lambdaMin; }  //!< minimal eigenvalue of Msym, eq. (16)
 };

@@ -35,8 +35,8 @@ class vpThinFieldSensor
 public:
   vpThinFieldSensor() = default;
   /*! \param eS origin S in F_E (3, m); \param eN_S unit axis in F_E (3).
-      \throw vpProximityException::badDimension / badParameter when not 3-vectors, not finite or
-      the axis is not unit (|1 - |n_S|| > 1e-9). */
+      \throw vpProximityException::badDimension / badParameter when not 3-vectors or not finite,
+      axisNotUnit when | |n_S| - 1 | > vpProximity::kAxisUnitTolerance (1e-9). */
   vpThinFieldSensor(const vpColVector &eS, const vpColVector &eN_S);
   /*! Sensor on a ring of the array (Fig. 2, eq. (8)): S = (r cos a, r sin a, d), n_S = (cos a, sin a, 0).
       \param r ring radius (m), \param d ring height along z of F_E (m), \param alpha angle (rad). */

@@ -9,14 +9,13 @@
 
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/vpProximityException.h>
+#include <visp_proximity/vpProximityStability.h>
 #include <visp_proximity/vpServoProximity.h>
 #include <visp_proximity/sim/vpSceneRenderer.h>
 
 #include <casestudy/vpCaseNormalEstimate.h>
 #include <casestudy/vpCaseScene.h>
 #include <casestudy/vpCsvLog.h>
-
-namespace K = vpProximityKernel;
 
 namespace
 {
@@ -61,11 +60,8 @@ struct vpClosedLoop::Impl {
   vpColVector delta, deltaTrue, nT, nHat, v, q;
   vpHomogeneousMatrix fMe;  // refilled in place at each control step
   vpThetaUVector tu;
-  K::Reduced trueReduced;
-  K::Mat36 Ltrue;
-  K::Gershgorin gersh;
-  K::VecN deltaTrueK, deltaStarK;
-  K::Vec3 eTrue;
+  vpProximityStabilityWorkspace stab;
+  vpProximity::Vec3 eTrue;
   double row[3 * 16 + 64];
 
   vpRunResult res;
@@ -76,7 +72,7 @@ struct vpClosedLoop::Impl {
       estArray(vpCaseScene::makeArray(c.array(s.array), c.caseById(s.caseId).estimatedExtrinsics(c.array(s.array)))),
       N(trueArray.size()), scene(c, s.plant == vpCasePlantKind::bullet),
       plant(vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)), task(estArray), fNormal(column(scene.fMt(), 2)),
-      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7), deltaTrueK(N), deltaStarK(N)
+      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7)
   {
   }
 
@@ -109,7 +105,6 @@ vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : m(s
                                                                                           : vpServoProximity::CURRENT);
   I.deltaStar = I.trueArray.desiredReadings(cfg.desired_distance_m);
   I.task.setDesiredReadings(I.deltaStar);
-  for (unsigned int i = 0; i < I.N; ++i) I.deltaStarK[i] = I.deltaStar[i];
 
   // The readings at the start must all hit the target: otherwise the configuration is wrong,
   // and nothing is written.
@@ -206,7 +201,6 @@ bool vpClosedLoop::Impl::controlStep()
   for (unsigned int i = 0; i < N; ++i) {
     delta[i] = *scan->readings[i].measured;
     deltaTrue[i] = *truth.readings[i].trueDistance;
-    deltaTrueK[i] = deltaTrue[i];
   }
   if (spec.perturbReadings) spec.perturbReadings(t, delta);
   if (!allFinite(delta.data, static_cast<int>(N))) {
@@ -238,31 +232,30 @@ bool vpClosedLoop::Impl::controlStep()
     stop(st, std::string("control law at t = ") + std::to_string(t) + " s: " + ex.getStringMessage());
     return false;
   }
-  // 4. Criterion: closed-loop matrix of the law in use, true L_e times the inverse used (eq. 14, 28-29).
-  const K::Vec3 nTk(nT[0], nT[1], nT[2]);
-  if (K::reduce(trueArray.geometry(), deltaTrueK, nTk, trueReduced) != K::Status::Ok) {
+  // 4. Criterion: closed-loop matrix of the law in use, true L_e times the inverse used (eq. 14,
+  //    28-29), and its Gershgorin criterion (eq. 16-18). The true L_e is singular when |l| of eq. (21)
+  //    is below the library's relative threshold (the true hit points collinear).
+  switch (vpProximityStability::evaluate(trueArray, deltaTrue, nT, task, stab)) {
+  case vpProximityStability::OK: break;
+  case vpProximityStability::TRUE_SINGULAR:
+    stop(vpRunStatus::Singular, "true interaction matrix singular (eq. 21: l = " + std::to_string(stab.lTrue) + ")" + at(t));
+    return false;
+  case vpProximityStability::NON_FINITE:
+    if (stab.badSensor < 0) {  // the readings are finite: M itself is not
+      stop(vpRunStatus::NonFinite, "non-finite value" + at(t));
+      return false;
+    }
+    [[fallthrough]];
+  default:
     stop(vpRunStatus::Singular, "true interaction matrix degenerate" + at(t));
     return false;
   }
-  // reduce() does not test the rank: the true L is singular when |l| of eq. (21) is below the
-  // library's relative threshold (the true hit points collinear), as the law tests for L^.
-  {
-    double lScale = 0.0;
-    const double lTrue = K::lValue(trueReduced, &lScale);
-    if (!(std::fabs(lTrue) >= K::kMinRelativeL * lScale) || !(lScale > 0.0)) {
-      stop(vpRunStatus::Singular, "true interaction matrix singular (eq. 21: l = " + std::to_string(lTrue) + ")" + at(t));
-      return false;
-    }
-  }
-  K::interaction(trueReduced, Ltrue);
-  const K::Mat3 M = Ltrue * task.inverse();
-  K::gershgorin(M, gersh);
-  K::taskError(trueArray.geometry(), deltaTrueK, deltaStarK, eTrue);
+  trueArray.error(deltaTrue, deltaStar, eTrue);
 
   // 5. Log the row.
   if (plant->hasJoints()) plant->getJoints(q);
   tu.buildFrom(fMe);
-  const K::Vec3 &e = task.e();
+  const vpProximity::Vec3 &e = task.e();
   int c = 0;
   row[c++] = t;
   for (int i = 0; i < 3; ++i) row[c++] = e[i];
@@ -273,8 +266,8 @@ bool vpClosedLoop::Impl::controlStep()
   for (int i = 0; i < 3; ++i) row[c++] = nT[i];
   for (int i = 0; i < 3; ++i) row[c++] = nHat[i];
   row[c++] = vpCaseNormalEstimate::angleDeg(nT, nHat);
-  row[c++] = gersh.criterion;
-  row[c++] = gersh.lambdaMin;
+  row[c++] = stab.criterion();
+  row[c++] = stab.lambdaMin();
   if (plant->hasJoints())
     for (int i = 0; i < 7; ++i) row[c++] = q[i];
   for (int i = 0; i < 3; ++i) row[c++] = fMe[i][3];
@@ -296,8 +289,8 @@ bool vpClosedLoop::Impl::controlStep()
     res.initialErrorTrue = res.finalErrorTrue;
     lastAbove = t - cfg.control.period_s;
   }
-  res.minCriterion = std::min(res.minCriterion, gersh.criterion);
-  res.minLambdaMin = std::min(res.minLambdaMin, gersh.lambdaMin);
+  res.minCriterion = std::min(res.minCriterion, stab.criterion());
+  res.minLambdaMin = std::min(res.minLambdaMin, stab.lambdaMin());
   if (eTrue.cwiseAbs().maxCoeff() >= cfg.stop.convergence_threshold_m) lastAbove = t;
   if (video && k % videoEvery == 0) {
     snapshot();

@@ -1,6 +1,7 @@
-// Proximity array, Thomas & Chaumette RA-L 2023, Fig. 2, eq. (6)-(11), Table I.
+// Proximity array, Thomas & Chaumette RA-L 2023, Fig. 2, eq. (6)-(11), Table I; any sensor layout.
 #include <visp_proximity/vpProximityArray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -9,6 +10,7 @@
 #include <visp3/core/vpMath.h>
 
 #include <visp_proximity/vpProximityException.h>
+#include <visp_proximity/detail/vpProximityKernel.h>
 
 #include "vpProximityErrors.h"
 
@@ -69,43 +71,215 @@ void checkNormal(const vpColVector &n, const char *where)
 }
 }  // namespace
 
+namespace
+{
+// Gilbert's algorithm for the point p of conv{a_i} nearest the origin (the axes a_i are unit):
+// x <- the point of the segment [x, a_k] nearest 0, a_k minimising x . a_k. Every iterate lies in
+// the hull, so |x| >= dist(0, hull) = the best facing margin; and n = -x/|x| faces every axis with
+// margin min_i (x . a_i) / |x|, a lower bound of it. The loop stops when the two bounds meet
+// (relative gap 1e-12), when |x| <= kMinFacing (no plane can be faced with the kernel's margin),
+// or after a fixed number of steps (the certified lower bound is then returned).
+void facingPlane(const vpProximity::Mat3N &axes, vpProximity::Vec3 &n, double &margin)
+{
+  using vpProximity::Vec3;
+  const int N = static_cast<int>(axes.cols());
+  Vec3 x = axes.col(0);
+  margin = -1.0;
+  n = Vec3::Zero();
+  for (int it = 0; it < 100000; ++it) {
+    int k = 0;
+    double m = x.dot(axes.col(0));
+    for (int i = 1; i < N; ++i) {
+      const double d = x.dot(axes.col(i));
+      if (d < m) {
+        m = d;
+        k = i;
+      }
+    }
+    const double x2 = x.squaredNorm(), xn = std::sqrt(x2);
+    if (xn <= vpProximity::kMinFacing)
+      break;
+    if (m / xn > margin) {
+      margin = m / xn;
+      n = -x / xn;
+    }
+    if (x2 - m <= 1e-12 * x2)
+      break;
+    const Vec3 d = axes.col(k) - x;
+    const double dd = d.squaredNorm();
+    if (!(dd > 0.0))
+      break;
+    const double t = std::min(1.0, std::max(0.0, -x.dot(d) / dd));
+    x += t * d;
+  }
+}
+
+void throwAt(int code, const std::string &msg) { throw vpProximityException(code, "vpProximityArray: " + msg); }
+}  // namespace
+
+struct vpProximityArray::Builder {
+  // Validates the sensors and C, fills the geometry, the facing plane, and tests the rank of L_e.
+  static void finish(Data &d)
+  {
+    const std::size_t n = d.sensors.size();
+    checkC(d.C, static_cast<unsigned int>(n));
+    vpProximity::Geometry &g = d.geometry;
+    g.C.resize(3, static_cast<Eigen::Index>(n));
+    for (std::size_t j = 0; j < n; ++j)
+      for (unsigned int i = 0; i < 3; ++i)
+        g.C(i, static_cast<Eigen::Index>(j)) = d.C[i][static_cast<unsigned int>(j)];
+    g.identityC = n == 3 && g.C.isIdentity(0.0);  // exactly I_3: eq. (8), see Geometry
+
+    vpProximity::Vec3 nStar;
+    facingPlane(g.axes, nStar, d.facingMargin);
+    if (!(d.facingMargin > vpProximity::kMinFacing)) {
+      std::ostringstream os;
+      os.precision(10);
+      os << "the " << n << " sensor axes cannot all face one plane: the best margin max_n min_i (-n . n_Si) is "
+         << std::max(d.facingMargin, 0.0) << ", must exceed " << vpProximity::kMinFacing
+         << " (the origin lies in, or within that distance of, the convex hull of the axes)";
+      throwAt(vpProximityException::noFacingPlane, os.str());
+    }
+    for (unsigned int k = 0; k < 3; ++k)
+      d.facingNormal[k] = nStar(static_cast<Eigen::Index>(k));
+
+    // Rank 3 of L_e: eq. (21) at the plane facing n*, in front of every sensor at a distance of
+    // the array's own size (the test is scale-free), then at planes tilted 15 deg from it.
+    double extent = 0.0;
+    for (std::size_t j = 0; j < n; ++j)
+      extent = std::max(extent, g.origins.col(static_cast<Eigen::Index>(j)).norm());
+    if (!(extent > 0.0))
+      extent = 1.0;
+    vpProximity::Vec3 u = nStar.unitOrthogonal(), w = nStar.cross(u);
+    const double c15 = std::cos(vpMath::rad(15.0)), s15 = std::sin(vpMath::rad(15.0));
+    const vpProximity::Vec3 probes[5] = {nStar, c15 * nStar + s15 * u, c15 * nStar - s15 * u, c15 * nStar + s15 * w,
+                                         c15 * nStar - s15 * w};
+    bool regular = false;
+    double lastL = 0.0, lastScale = 0.0;
+    for (const vpProximity::Vec3 &pn : probes) {
+      double D = -1e300;
+      bool facing = true;
+      for (std::size_t j = 0; j < n; ++j) {
+        const Eigen::Index jj = static_cast<Eigen::Index>(j);
+        D = std::max(D, -pn.dot(g.origins.col(jj)));
+        facing = facing && pn.dot(g.axes.col(jj)) < -vpProximity::kMinFacing;
+      }
+      if (!facing)
+        continue;
+      D += extent;
+      vpProximity::VecN delta(static_cast<Eigen::Index>(n));
+      for (std::size_t j = 0; j < n; ++j) {
+        const Eigen::Index jj = static_cast<Eigen::Index>(j);
+        delta(jj) = -(pn.dot(g.origins.col(jj)) + D) / pn.dot(g.axes.col(jj));  // ray / plane
+      }
+      vpProximity::Reduced r;
+      if (vpProximityKernel::reduce(g, delta, pn, r) != vpProximityKernel::Status::Ok)
+        continue;
+      lastL = vpProximityKernel::lValue(r, &lastScale);
+      if (vpProximityKernel::lIsRegular(lastL, lastScale)) {
+        regular = true;
+        break;
+      }
+    }
+    if (!regular) {
+      std::ostringstream os;
+      os << "L_e has rank < 3 at the plane facing every sensor and at four planes tilted 15 deg from it (l = "
+         << lastL << ", |l| must be >= " << vpProximity::kMinRelativeL << " * l_scale = "
+         << vpProximity::kMinRelativeL * lastScale
+         << "): the sensor rays lie in one plane (collinear hits), or C combines them into fewer than 3 "
+            "independent features";
+      throwAt(vpProximityException::degenerateGeometry, os.str());
+    }
+  }
+};
+
+namespace
+{
+void checkCount(std::size_t n)
+{
+  if (n < 3 || n > static_cast<std::size_t>(vpProximity::kMaxSensors)) {
+    std::ostringstream os;
+    os << "number of sensors N = " << n << ", must be in [3, " << vpProximity::kMaxSensors << "]";
+    throwAt(vpProximityException::badDimension, os.str());
+  }
+}
+}  // namespace
+
 vpProximityArray::vpProximityArray(const std::vector<vpRingExtrinsics> &extrinsics, const vpMatrix &C)
-    : m_extrinsics(extrinsics), m_C(C)
 {
   const std::size_t n = extrinsics.size();
-  if (n < 3 || n > static_cast<std::size_t>(kMaxSensors)) {
-    std::ostringstream os;
-    os << "vpProximityArray: number of sensors N = " << n << ", must be in [3, " << kMaxSensors << "]";
-    throw vpProximityException(vpProximityException::badDimension, os.str());
-  }
+  checkCount(n);
   for (std::size_t i = 0; i < n; ++i) {
     const vpRingExtrinsics &x = extrinsics[i];
     if (!std::isfinite(x.r) || !std::isfinite(x.d) || !std::isfinite(x.alpha) || x.r < 0.0) {
       std::ostringstream os;
-      os << "vpProximityArray: sensor " << i + 1 << " (numbered from 1) extrinsics (r, d, alpha) = (" << x.r << ", " << x.d << ", "
+      os << "sensor " << i + 1 << " (numbered from 1) extrinsics (r, d, alpha) = (" << x.r << ", " << x.d << ", "
          << x.alpha << "), must be finite with r >= 0 (m, m, rad)";
-      throw vpProximityException(vpProximityException::badParameter, os.str());
+      throwAt(vpProximityException::badParameter, os.str());
     }
   }
-  checkC(C, static_cast<unsigned int>(n));
-  m_geometry.n = static_cast<int>(n);
-  m_geometry.origins.resize(3, static_cast<Eigen::Index>(n));
-  m_geometry.axes.resize(3, static_cast<Eigen::Index>(n));
-  m_geometry.C.resize(3, static_cast<Eigen::Index>(n));
+  auto d = std::make_shared<Data>();
+  d->ring = true;
+  d->rings = extrinsics;
+  d->C = C;
+  vpProximity::Geometry &g = d->geometry;
+  g.n = static_cast<int>(n);
+  g.origins.resize(3, static_cast<Eigen::Index>(n));
+  g.axes.resize(3, static_cast<Eigen::Index>(n));
   for (std::size_t j = 0; j < n; ++j) {
     const vpRingExtrinsics &x = extrinsics[j];
     const double ca = std::cos(x.alpha), sa = std::sin(x.alpha);
     const Eigen::Index jj = static_cast<Eigen::Index>(j);
-    m_geometry.origins.col(jj) << x.r * ca, x.r * sa, x.d;  // eq. (8)
-    m_geometry.axes.col(jj) << ca, sa, 0.0;
-    for (unsigned int i = 0; i < 3; ++i)
-      m_geometry.C(i, jj) = C[i][static_cast<unsigned int>(j)];
+    g.origins.col(jj) << x.r * ca, x.r * sa, x.d;  // eq. (8)
+    g.axes.col(jj) << ca, sa, 0.0;
+    d->sensors.push_back(vpThinFieldSensor::fromRing(x.r, x.d, x.alpha));
   }
-  m_geometry.identityC = n == 3 && m_geometry.C.isIdentity(0.0);  // exactly I_3: eq. (8), see Geometry
+  Builder::finish(*d);
+  m_data = std::move(d);
 }
 
 vpProximityArray::vpProximityArray(const std::vector<vpRingExtrinsics> &extrinsics)
     : vpProximityArray(extrinsics, identity3(extrinsics.size()))
+{
+}
+
+vpProximityArray::vpProximityArray(const std::vector<vpThinFieldSensor> &sensors, const vpMatrix &C)
+{
+  const std::size_t n = sensors.size();
+  checkCount(n);
+  auto d = std::make_shared<Data>();
+  d->sensors = sensors;
+  d->C = C;
+  vpProximity::Geometry &g = d->geometry;
+  g.n = static_cast<int>(n);
+  g.origins.resize(3, static_cast<Eigen::Index>(n));
+  g.axes.resize(3, static_cast<Eigen::Index>(n));
+  for (std::size_t j = 0; j < n; ++j) {
+    const vpColVector &S = sensors[j].getOrigin(), &a = sensors[j].getAxis();
+    const Eigen::Index jj = static_cast<Eigen::Index>(j);
+    g.origins.col(jj) << S[0], S[1], S[2];
+    g.axes.col(jj) << a[0], a[1], a[2];
+    if (!g.origins.col(jj).allFinite()) {
+      std::ostringstream os;
+      os << "sensor " << j + 1 << " (numbered from 1): origin S = (" << S[0] << ", " << S[1] << ", " << S[2]
+         << ") is not finite";
+      throwAt(vpProximityException::badParameter, os.str());
+    }
+    const double norm = g.axes.col(jj).norm();
+    if (!(std::fabs(norm - 1.0) <= vpProximity::kAxisUnitTolerance)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "sensor " << j + 1 << " (numbered from 1): axis n_S = (" << a[0] << ", " << a[1] << ", " << a[2]
+         << ") has norm " << norm << ", must be unit within " << vpProximity::kAxisUnitTolerance;
+      throwAt(vpProximityException::axisNotUnit, os.str());
+    }
+  }
+  Builder::finish(*d);
+  m_data = std::move(d);
+}
+
+vpProximityArray::vpProximityArray(const std::vector<vpThinFieldSensor> &sensors)
+    : vpProximityArray(sensors, identity3(sensors.size()))
 {
 }
 
@@ -137,26 +311,43 @@ vpProximityArray vpProximityArray::paperRedundant()
                           redundantC());
 }
 
-vpThinFieldSensor vpProximityArray::getSensor(unsigned int i) const
+const vpThinFieldSensor &vpProximityArray::getSensor(unsigned int i) const
 {
   if (i >= size()) {
     std::ostringstream os;
     os << "vpProximityArray::getSensor: index " << i << " out of range [0, " << size() << ")";
     throw vpProximityException(vpProximityException::badDimension, os.str());
   }
-  const vpRingExtrinsics &x = m_extrinsics[i];
-  return vpThinFieldSensor::fromRing(x.r, x.d, x.alpha);
+  return m_data->sensors[i];
+}
+
+const std::vector<vpRingExtrinsics> &vpProximityArray::getExtrinsics() const
+{
+  if (!m_data->ring)
+    throw vpProximityException(vpProximityException::badParameter,
+                               "vpProximityArray::getExtrinsics: the array was not built from ring extrinsics "
+                               "(use getSensors())");
+  return m_data->rings;
 }
 
 vpProximityArray vpProximityArray::withExtrinsics(const std::vector<vpRingExtrinsics> &extrinsics) const
 {
-  if (extrinsics.size() != m_extrinsics.size()) {
+  if (extrinsics.size() != size()) {
     std::ostringstream os;
-    os << "vpProximityArray::withExtrinsics: " << extrinsics.size() << " sensors given, the array has "
-       << m_extrinsics.size();
+    os << "vpProximityArray::withExtrinsics: " << extrinsics.size() << " sensors given, the array has " << size();
     throw vpProximityException(vpProximityException::badDimension, os.str());
   }
-  return vpProximityArray(extrinsics, m_C);
+  return vpProximityArray(extrinsics, m_data->C);
+}
+
+vpProximityArray vpProximityArray::withSensors(const std::vector<vpThinFieldSensor> &sensors) const
+{
+  if (sensors.size() != size()) {
+    std::ostringstream os;
+    os << "vpProximityArray::withSensors: " << sensors.size() << " sensors given, the array has " << size();
+    throw vpProximityException(vpProximityException::badDimension, os.str());
+  }
+  return vpProximityArray(sensors, m_data->C);
 }
 
 vpColVector vpProximityArray::measure(const vpPlane &ePlane) const
@@ -194,12 +385,23 @@ vpColVector vpProximityArray::error(const vpColVector &delta, const vpColVector 
        << ") must have N = " << size() << " entries";
     throw vpProximityException(vpProximityException::badDimension, os.str());
   }
-  vpProximityKernel::Vec3 e;
-  vpProximityKernel::taskError(m_geometry, delta.data, delta_star.data, e);
+  vpProximity::Vec3 e;
+  vpProximityKernel::taskError(geometry(), delta.data, delta_star.data, e);
   vpColVector out(3);
   for (unsigned int i = 0; i < 3; ++i)
     out[i] = e(i);
   return out;
+}
+
+void vpProximityArray::error(const vpColVector &delta, const vpColVector &delta_star, vpProximity::Vec3 &e) const
+{
+  if (delta.size() != size() || delta_star.size() != size()) {
+    std::ostringstream os;
+    os << "vpProximityArray::error: delta (" << delta.size() << ") and delta* (" << delta_star.size()
+       << ") must have N = " << size() << " entries";
+    throw vpProximityException(vpProximityException::badDimension, os.str());
+  }
+  vpProximityKernel::taskError(geometry(), delta.data, delta_star.data, e);  // eq. (6)/(9)
 }
 
 vpMatrix vpProximityArray::interactionMatrix(const vpColVector &delta, const vpColVector &eN_T) const
@@ -213,8 +415,8 @@ vpMatrix vpProximityArray::interactionMatrix(const vpColVector &delta, const vpC
   const vpProximityKernel::Vec3 n(eN_T[0], eN_T[1], eN_T[2]);
   vpProximityKernel::Reduced r;
   int bad = -1;
-  const vpProximityKernel::Status st = vpProximityKernel::reduce(m_geometry, delta.data, n, r, &bad);
-  vpproxdetail::throwIfError(st, "vpProximityArray::interactionMatrix", m_geometry, n, bad, delta.data);
+  const vpProximityKernel::Status st = vpProximityKernel::reduce(geometry(), delta.data, n, r, &bad);
+  vpproxdetail::throwIfError(st, "vpProximityArray::interactionMatrix", geometry(), n, bad, delta.data);
   vpProximityKernel::Mat36 L;
   vpProximityKernel::interaction(r, L);
   vpMatrix out(3, 6);

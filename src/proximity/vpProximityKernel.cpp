@@ -30,9 +30,6 @@ const char *toString(Status s)
 
 namespace
 {
-inline int next(int i) { return i == 2 ? 0 : i + 1; }
-inline int prev(int i) { return i == 0 ? 2 : i - 1; }
-
 /*! Calls f(N, Ident) with the compile-time shape of \p g, as std::integral_constant and
     std::bool_constant: N = 3 with C = I (eq. (8)), N = 3 and N = 4 (the paper's arrays, loops
     unrolled), otherwise N = 0 (a run-time loop over g.n sensors). */
@@ -174,10 +171,10 @@ EIGEN_ALWAYS_INLINE Status inverseT(const Reduced &r, Mat63 &Lminus, Mat63 *Lplu
   }
   if (l_out)
     *l_out = l;
-  if (!(std::isfinite(l) && std::fabs(l) >= kMinRelativeL * upper && upper > 0.0)) {
+  if (!lIsRegular(l, upper)) {
     double scale = 0.0;
     lValue(r, &scale);
-    if (!std::isfinite(l) || !(std::fabs(l) >= kMinRelativeL * scale) || !(scale > 0.0)) {
+    if (!lIsRegular(l, scale)) {
       Lminus.setZero();
       if (Lplus)
         Lplus->setZero();
@@ -264,6 +261,11 @@ double lValue(const Reduced &r, double *l_scale)
 Status generalizedInverse(const Reduced &r, Mat63 &Lminus, double *l_out)
 {
   return inverseT(r, Lminus, nullptr, l_out);
+}
+
+Status inverses(const Reduced &r, Mat63 &Lminus, Mat63 &Lplus, double *l_out)
+{
+  return inverseT(r, Lminus, &Lplus, l_out);
 }
 
 void projector(const Vec3 &n_T, Mat6 &P)

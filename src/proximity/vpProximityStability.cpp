@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include <visp_proximity/vpProximityException.h>
+#include <visp_proximity/detail/vpProximityKernel.h>
 
 #include "vpProximityErrors.h"
 
@@ -33,10 +34,10 @@ namespace K = vpProximityKernel;
 
 namespace
 {
-inline int nxt(int i) { return i == 2 ? 0 : i + 1; }
-inline int prv(int i) { return i == 0 ? 2 : i - 1; }
+using K::next;
+using K::prev;
 inline int third(int i, int j) { return 3 - i - j; }
-inline double sgn(int i, int j) { return (j == nxt(i)) ? -1.0 : 1.0; }  // (-1)^gamma
+inline double sgn(int i, int j) { return (j == next(i)) ? -1.0 : 1.0; }  // (-1)^gamma
 
 K::Reduced reduceModel(const vpProximityModel &m, const char *where)
 {
@@ -59,7 +60,7 @@ double estimatedL(const K::Reduced &est, const char *where, const K::Geometry &g
 {
   double scale = 0.0;
   const double l = K::lValue(est, &scale);
-  if (!std::isfinite(l) || !(std::fabs(l) >= K::kMinRelativeL * scale) || !(scale > 0.0))
+  if (!K::lIsRegular(l, scale))
     vpproxdetail::throwIfError(K::Status::Singular, where, g, est.n_T, -1, nullptr, l, scale);
   return l;
 }
@@ -122,7 +123,7 @@ ErrorTerms errorTerms(const K::Reduced &t, const K::Reduced &e)
     E.epsX[i] = m.cross(h);
     E.epsP[i] = nn * nh.cross(t.beta(i) * h) - n.cross(e.beta(i) * m);
     E.epsM[i] = e.beta(i) * m - t.beta(i) * h;
-    E.epsStar[i] = nh.dot(e.beta(nxt(i)) * e.m_beta.col(prv(i)) - e.beta(prv(i)) * e.m_beta.col(nxt(i)));
+    E.epsStar[i] = nh.dot(e.beta(next(i)) * e.m_beta.col(prev(i)) - e.beta(prev(i)) * e.m_beta.col(next(i)));
   }
   E.epsN = n.cross(nh);
   return E;
@@ -136,7 +137,7 @@ void decomposeClassicalK(const K::Reduced &t, const K::Reduced &e, double lh, K:
   const double nn = n.dot(nh);
   for (int i = 0; i < 3; ++i) {
     const K::Vec3 m = t.m_beta.col(i);
-    const int ip = nxt(i), im = prv(i);
+    const int ip = next(i), im = prev(i);
     for (int j = 0; j < 3; ++j) {
       if (i == j) {
         // p_l_i of eq. (31)
@@ -159,7 +160,7 @@ void decomposeNewK(const K::Reduced &t, const K::Reduced &e, double lh, K::Mat3 
   const K::Vec3 &n = t.n_T;
   for (int i = 0; i < 3; ++i) {
     const K::Vec3 m = t.m_beta.col(i);
-    const int ip = nxt(i), im = prv(i);
+    const int ip = next(i), im = prev(i);
     for (int j = 0; j < 3; ++j) {
       if (i == j) {
         // n_l_i of eq. (36) with the TRUE beta_i in the first term
@@ -304,4 +305,137 @@ vpStabilityResult vpProximityStability::gershgorinNew(const vpProximityModel &tr
     }
   }
   return withIntervals(A, O, rho);
+}
+
+// ---------------------------------------------------------------- evaluate (no heap, no throw)
+const char *vpProximityStability::toString(Status s)
+{
+  switch (s) {
+  case OK:
+    return "ok";
+  case TRUE_SINGULAR:
+    return "true interaction matrix singular (|l| of eq. (21) below kMinRelativeL * l_scale)";
+  case ESTIMATED_SINGULAR:
+    return "estimated interaction matrix singular (|l^| of eq. (21) below kMinRelativeL * l_scale)";
+  case TRUE_NOT_FACING:
+    return "a true sensor axis does not face the true plane (n_T . n_Si >= -kMinFacing)";
+  case ESTIMATED_NOT_FACING:
+    return "an estimated sensor axis does not face the estimated plane (n^_T . n^_Si >= -kMinFacing)";
+  case TRUE_INVALID_NORMAL:
+    return "true normal n_T not finite or not unit";
+  case ESTIMATED_INVALID_NORMAL:
+    return "estimated normal n^_T not finite or not unit";
+  case NON_FINITE:
+    return "a reading or an entry of the closed-loop matrix is not finite";
+  case BAD_DIMENSION:
+    return "readings must have N entries and normals 3";
+  }
+  return "unknown status";
+}
+
+namespace
+{
+using S = vpProximityStability::Status;
+
+S statusOf(K::Status st, bool truth)
+{
+  switch (st) {
+  case K::Status::Ok:
+    return S::OK;
+  case K::Status::BadSize:
+    return S::BAD_DIMENSION;
+  case K::Status::InvalidNormal:
+    return truth ? S::TRUE_INVALID_NORMAL : S::ESTIMATED_INVALID_NORMAL;
+  case K::Status::SensorNotFacing:
+    return truth ? S::TRUE_NOT_FACING : S::ESTIMATED_NOT_FACING;
+  case K::Status::Singular:
+    return truth ? S::TRUE_SINGULAR : S::ESTIMATED_SINGULAR;
+  case K::Status::NonFinite:
+    return S::NON_FINITE;
+  }
+  return S::NON_FINITE;
+}
+
+inline S done(vpProximityStabilityWorkspace &ws, S st)
+{
+  ws.status = st;
+  return st;
+}
+
+// The true half: reduce at the noise-free readings and the true normal (eq. (8)/(11)), the eq. (21)
+// rank test, L_e (eq. (7)/(10)).
+S trueModel(const vpProximityArray &trueArray, const vpColVector &deltaTrue, const vpColVector &nTrue,
+            vpProximityStabilityWorkspace &ws)
+{
+  const K::Geometry &g = trueArray.geometry();
+  if (deltaTrue.size() != static_cast<unsigned int>(g.n) || nTrue.size() != 3)
+    return S::BAD_DIMENSION;
+  const K::Vec3 n(nTrue[0], nTrue[1], nTrue[2]);
+  const K::Status st = K::reduce(g, deltaTrue.data, n, ws.trueReduced, &ws.badSensor);
+  if (st != K::Status::Ok)
+    return statusOf(st, true);
+  // reduce() does not test the rank: the true L is singular when |l| of eq. (21) is below the
+  // library's relative threshold (the true hit points collinear), as the law tests for L^.
+  ws.lTrue = K::lValue(ws.trueReduced, &ws.lTrueScale);
+  if (!K::lIsRegular(ws.lTrue, ws.lTrueScale))
+    return S::TRUE_SINGULAR;
+  K::interaction(ws.trueReduced, ws.Ltrue);
+  return S::OK;
+}
+
+// M = L_e(true) times the inverse used (eq. (14), (28)-(29)), and its Gershgorin analysis (eq. (16)-(18)).
+S closeLoop(const K::Mat63 &inverseUsed, vpProximityStabilityWorkspace &ws)
+{
+  const K::Mat3 M = ws.Ltrue * inverseUsed;
+  ws.M = M;
+  if (!M.allFinite())
+    return S::NON_FINITE;
+  K::gershgorin(M, ws.analysis);
+  return S::OK;
+}
+}  // namespace
+
+vpProximityStability::Status vpProximityStability::evaluate(const vpProximityArray &trueArray,
+                                                            const vpColVector &deltaTrue, const vpColVector &nTrue,
+                                                            const vpProximity::Mat63 &inverseUsed,
+                                                            vpProximityStabilityWorkspace &ws)
+{
+  ws.badSensor = -1;
+  const S st = trueModel(trueArray, deltaTrue, nTrue, ws);
+  if (st != S::OK)
+    return done(ws, st);
+  return done(ws, closeLoop(inverseUsed, ws));
+}
+
+vpProximityStability::Status vpProximityStability::evaluate(const vpProximityArray &trueArray,
+                                                            const vpColVector &deltaTrue, const vpColVector &nTrue,
+                                                            const vpServoProximity &task,
+                                                            vpProximityStabilityWorkspace &ws)
+{
+  return evaluate(trueArray, deltaTrue, nTrue, task.inverse(), ws);
+}
+
+vpProximityStability::Status vpProximityStability::evaluate(const vpProximityArray &trueArray,
+                                                            const vpProximityArray &estArray,
+                                                            const vpColVector &deltaTrue, const vpColVector &nTrue,
+                                                            const vpColVector &deltaEst, const vpColVector &nHatEst,
+                                                            vpServoProximity::vpControlLaw law,
+                                                            vpProximityStabilityWorkspace &ws)
+{
+  ws.badSensor = -1;
+  // The estimated model first, as the control law meets it first: eq. (8)/(11), (19)-(21).
+  const K::Geometry &ge = estArray.geometry();
+  if (deltaEst.size() != static_cast<unsigned int>(ge.n) || nHatEst.size() != 3)
+    return done(ws, S::BAD_DIMENSION);
+  const K::Vec3 nh(nHatEst[0], nHatEst[1], nHatEst[2]);
+  K::Status kst = K::reduce(ge, deltaEst.data, nh, ws.estReduced, &ws.badSensor);
+  if (kst != K::Status::Ok)
+    return done(ws, statusOf(kst, false));
+  kst = K::inverses(ws.estReduced, ws.Lminus, ws.Lplus, &ws.lEst);
+  if (kst != K::Status::Ok)
+    return done(ws, statusOf(kst, false));
+  const S st = trueModel(trueArray, deltaTrue, nTrue, ws);
+  if (st != S::OK)
+    return done(ws, st);
+  return done(ws, closeLoop(law == vpServoProximity::CLASSICAL_PSEUDO_INVERSE ? ws.Lplus : ws.Lminus, ws));
 }

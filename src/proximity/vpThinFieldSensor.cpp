@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include <visp_proximity/vpProximityException.h>
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityTypes.h>
 
 namespace
 {
@@ -32,10 +32,10 @@ void checkNormal(const vpColVector &n, const char *where)
     throw vpProximityException(vpProximityException::badDimension, os.str());
   }
   const double norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  if (!std::isfinite(norm) || !(std::fabs(norm - 1.0) <= vpProximityKernel::kNormalUnitTolerance)) {
+  if (!std::isfinite(norm) || !(std::fabs(norm - 1.0) <= vpProximity::kNormalUnitTolerance)) {
     std::ostringstream os;
     os << where << ": normal n_T = (" << n[0] << ", " << n[1] << ", " << n[2] << ") has norm " << norm
-       << ", must be finite and unit within " << vpProximityKernel::kNormalUnitTolerance;
+       << ", must be finite and unit within " << vpProximity::kNormalUnitTolerance;
     throw vpProximityException(vpProximityException::invalidNormal, os.str());
   }
 }
@@ -48,10 +48,11 @@ vpThinFieldSensor::vpThinFieldSensor(const vpColVector &eS, const vpColVector &e
   check3(eS, "origin S");
   check3(eN_S, "axis n_S");
   const double norm = std::sqrt(dot3(eN_S, eN_S));
-  if (!(std::fabs(norm - 1.0) <= 1e-9)) {
+  if (!(std::fabs(norm - 1.0) <= vpProximity::kAxisUnitTolerance)) {
     std::ostringstream os;
-    os << "vpThinFieldSensor: axis n_S has norm " << norm << ", must be unit within 1e-9";
-    throw vpProximityException(vpProximityException::badParameter, os.str());
+    os.precision(17);
+    os << "vpThinFieldSensor: axis n_S has norm " << norm << ", must be unit within " << vpProximity::kAxisUnitTolerance;
+    throw vpProximityException(vpProximityException::axisNotUnit, os.str());
   }
   m_eS = eS;
   m_eN_S = eN_S;
@@ -106,10 +107,10 @@ vpRowVector vpThinFieldSensor::interactionAt(double delta, const vpColVector &eN
     throw vpProximityException(vpProximityException::noIntersection, os.str());
   }
   const double c = dot3(eN_T, m_eN_S);
-  if (!(c < -vpProximityKernel::kMinFacing)) {
+  if (!(c < -vpProximity::kMinFacing)) {
     std::ostringstream os;
     os << "vpThinFieldSensor::interaction: n_T . n_S = " << c << ", must be < -"
-       << vpProximityKernel::kMinFacing << " (sensor axis parallel to or facing away from the plane)";
+       << vpProximity::kMinFacing << " (sensor axis parallel to or facing away from the plane)";
     throw vpProximityException(vpProximityException::sensorNotFacing, os.str());
   }
   // eq. (4): u = -n_T / (n_T . n_S), H(S) = delta n_S x u

@@ -86,3 +86,39 @@ TEST(FeatureProximityArray, FeatureInterfaceAndSelection)
   EXPECT_TRUE(nearVp(dup->get_s(), s.get_s(), 3, 1, 0.0, 0.0));
   EXPECT_THROW(s.buildFrom(vpColVector(3, 0.1), n), vpProximityException);
 }
+
+TEST(FeatureProximityArray, VpServoDesiredWithTheDesiredNormal)
+{
+  // vpServo::DESIRED evaluates L(s*) of the desired feature, built from (delta*, n*_T); so does
+  // vpServoProximity::DESIRED with setDesiredReadings(delta*, n*_T), whatever the current normal.
+  std::mt19937 rng(402);
+  for (const vpProximityArray &a : {vpProximityArray::paperMinimal(), vpProximityArray::paperRedundant()})
+    for (int t = 0; t < 200; ++t) {
+      const Config star = randomConfig(a, rng, 20.0), c = randomConfig(a, rng);
+      vpFeatureProximityArray s(a), s_star(a);
+      s.buildFrom(c.delta, c.n);
+      s_star.buildFrom(star.delta, star.n);
+      vpServo task;
+      task.setServo(vpServo::EYEINHAND_CAMERA);
+      task.setInteractionMatrixType(vpServo::DESIRED, vpServo::PSEUDO_INVERSE);
+      task.setLambda(0.8);
+      task.addFeature(s, s_star);
+      const vpColVector v_visp = task.computeControlLaw();
+
+      vpServoProximity ours(a);
+      ours.setLambda(0.8);
+      ours.setInteractionMatrixType(vpServoProximity::DESIRED);
+      ours.setDesiredReadings(star.delta, star.n);
+      const vpColVector v = ours.computeControlLaw(c.delta, c.n);
+      ASSERT_TRUE(nearVp(v, v_visp, 6, 1, 1e-12, 1e-12 * v_visp.frobeniusNorm())) << "config " << t;
+    }
+  // setDesiredDistance stores the paper's desired normal (0, 1, 0)
+  vpServoProximity t(vpProximityArray::paperMinimal());
+  t.setDesiredDistance(0.2);
+  EXPECT_TRUE(t.hasDesiredNormal());
+  EXPECT_EQ(t.getDesiredNormal()(1), 1.0);
+  t.setDesiredReadings(vpProximityArray::paperMinimal().desiredReadings(0.2));
+  EXPECT_FALSE(t.hasDesiredNormal());
+  EXPECT_THROW(t.setDesiredReadings(vpProximityArray::paperMinimal().desiredReadings(0.2), vec3(0, 2, 0)),
+               vpProximityException);
+}

@@ -179,11 +179,12 @@ TEST(ProximityKernel, ControlStepFailsAsTheSeparateKernels)
 
 TEST(ProximityKernel, ControlStepReportsSingularAsGeneralizedInverse)
 {
-  // Three sensors on one radial line (same alpha, same d): the m_Si are collinear, l = 0 (rank 2).
-  std::mt19937 rng(304);
-  const vpProximityArray array({{0.05, 0.05, vpMath::rad(270.0)}, {0.07, 0.05, vpMath::rad(270.0)},
-                                {0.09, 0.05, vpMath::rad(270.0)}});
-  const Config c = randomConfig(array, rng);
+  // The three rays meet on the plane y = -0.2: every hit is the same point, l = 0 (rank 1).
+  const vpProximityArray array = convergingArray();
+  Config c;
+  c.plane = convergingPlane();
+  c.n = vec3(0, 1, 0);
+  c.delta = array.measure(c.plane);
   const vpColVector ds = array.desiredReadings(0.2);
   K::Step s;
   ASSERT_EQ(K::controlStep(array.geometry(), c.delta.data, c.delta.data, ds.data, toK(c.n), s), K::Status::Singular);

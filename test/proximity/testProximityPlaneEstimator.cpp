@@ -288,14 +288,22 @@ vpColVector secondOrderBias(const Est &est, const vpColVector &delta, double s2,
   return ::testing::AssertionSuccess();
 }
 
-// Array of sensors whose hit points are collinear for every plane: the same alpha on three or
-// more ring heights (parallel rays from origins on a line parallel to z_E).
-vpProximityArray sameAlphaArray(unsigned int n)
+// Sensors whose hit points are collinear for every plane: the same alpha on three or more ring
+// heights (parallel rays from origins on a line parallel to z_E). vpProximityArray rejects this
+// layout (its L_e has rank 2 everywhere); the estimator takes any sensors.
+std::vector<vpThinFieldSensor> sameAlphaSensors(unsigned int n)
 {
-  std::vector<vpRingExtrinsics> x;
+  std::vector<vpThinFieldSensor> s;
   for (unsigned int i = 0; i < n; ++i)
-    x.push_back({0.07, 0.055 - 0.11 * i / (n - 1), vpMath::rad(270.0)});
-  return n == 3 ? vpProximityArray(x) : vpProximityArray(x, vpProximityArray::redundantC());
+    s.push_back(vpThinFieldSensor::fromRing(0.07, 0.055 - 0.11 * i / (n - 1), vpMath::rad(270.0)));
+  return s;
+}
+vpColVector measureAll(const std::vector<vpThinFieldSensor> &s, const vpPlane &plane)
+{
+  vpColVector d(static_cast<unsigned int>(s.size()));
+  for (unsigned int i = 0; i < d.size(); ++i)
+    d[i] = *s[i].measure(plane);
+  return d;
 }
 }  // namespace
 
@@ -499,10 +507,14 @@ TEST(ProximityPlaneEstimator, CollinearHitsAreReported)
 {
   std::mt19937 rng(41);
   for (unsigned int n : {3u, 4u}) {
-    const vpProximityArray a = sameAlphaArray(n);
+    const std::vector<vpThinFieldSensor> a = sameAlphaSensors(n);
     const Est est(a);
+    std::uniform_real_distribution<double> Ud(0.1, 0.6);
     for (int t = 0; t < 50; ++t) {
-      const Config c = randomConfig(a, rng);
+      Config c;
+      c.n = randomNormal(rng, 40.0);
+      c.plane = vpPlane(c.n[0], c.n[1], c.n[2], Ud(rng));
+      c.delta = measureAll(a, c.plane);
       vpProximityPlaneFit fit;
       fit.distance = 42.0;
       EXPECT_EQ(est.estimate(c.delta, fit), Est::COLLINEAR_HITS) << "N = " << n;
@@ -513,10 +525,12 @@ TEST(ProximityPlaneEstimator, CollinearHitsAreReported)
     }
   }
   // Coincident hit points (the same sensor three times): kappa = 0.
-  const vpProximityArray same({{0.07, 0.0, vpMath::rad(270.0)}, {0.07, 0.0, vpMath::rad(270.0)},
-                               {0.07, 0.0, vpMath::rad(270.0)}});
+  // (vpProximityArray rejects such a layout, see testProximityArray; the estimator takes any sensors.)
+  const vpThinFieldSensor one = vpThinFieldSensor::fromRing(0.07, 0.0, vpMath::rad(270.0));
+  const std::vector<vpThinFieldSensor> same{one, one, one};
+  vpColVector dsame(3, *one.measure(vpPlane(0, 1, 0, 0.2)));
   vpProximityPlaneFit fit;
-  EXPECT_EQ(Est(same).estimate(same.measure(vpPlane(0, 1, 0, 0.2)), fit), Est::COLLINEAR_HITS);
+  EXPECT_EQ(Est(same).estimate(dsame, fit), Est::COLLINEAR_HITS);
   // Three sensors on a line, readings putting the hits on a line that is not the sensors' one.
   std::vector<vpThinFieldSensor> s;
   for (double x : {-0.05, 0.0, 0.05})
@@ -614,8 +628,8 @@ TEST(ProximityPlaneEstimator, EstimateDoesNotAllocate)
   std::mt19937 rng(51);
   const unsigned int nMax = vpProximityArray::kMaxSensors;
   const vpProximityArray aMax(randomExtrinsics(nMax, rng), randomC(nMax, rng));
-  for (const vpProximityArray &a : {vpProximityArray::paperMinimal(), vpProximityArray::paperRedundant(),
-                                    sameAlphaArray(3), aMax}) {
+  for (const vpProximityArray &a :
+       {vpProximityArray::paperMinimal(), vpProximityArray::paperRedundant(), convergingArray(), aMax}) {
     const Est est(a);
     const vpColVector delta = a.desiredReadings(0.3);
     vpColVector bad = delta;
@@ -630,4 +644,13 @@ TEST(ProximityPlaneEstimator, EstimateDoesNotAllocate)
     }
     EXPECT_EQ(g_allocs - before, 0) << "allocations in estimate(), N = " << a.size();
   }
+  // The collinear path (COLLINEAR_HITS) does not allocate either.
+  const std::vector<vpThinFieldSensor> line = sameAlphaSensors(3);
+  const Est est(line);
+  const vpColVector delta = measureAll(line, vpPlane(0, 1, 0, 0.3));
+  vpProximityPlaneFit fit;
+  const long before = g_allocs;
+  for (int k = 0; k < 100; ++k)
+    EXPECT_EQ(est.estimate(delta, fit), Est::COLLINEAR_HITS);
+  EXPECT_EQ(g_allocs - before, 0) << "allocations in estimate() on collinear hits";
 }

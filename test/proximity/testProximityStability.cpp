@@ -2,10 +2,13 @@
 // perfect model, exact normal (39), Gershgorin closed forms against the generic analysis.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include <visp_proximity/vpProximityException.h>
 #include <visp_proximity/vpProximityStability.h>
+#include <visp_proximity/detail/vpProximityKernel.h>
 
 #include "vpProxTestUtils.h"
 
@@ -208,11 +211,172 @@ TEST(ProximityStability, DegenerateModelsThrow)
   EXPECT_EQ(code([&] { vpProximityStability::closedLoopClassical(away, good); }),
             vpProximityException::sensorNotFacing);
   EXPECT_EQ(code([&] { vpProximityStability::gershgorinNew(good, badSize); }), vpProximityException::badDimension);
-  const vpProximityArray line({{0.05, 0.05, vpMath::rad(270.0)}, {0.07, 0.05, vpMath::rad(270.0)},
-                               {0.09, 0.05, vpMath::rad(270.0)}});
-  const vpProximityModel sing{line, line.desiredReadings(0.2), vec3(0, 1, 0)};
+  // the rays of convergingArray() meet on the plane y = -0.2: every hit is the same point, l = 0
+  const vpProximityArray conv = convergingArray();
+  const vpProximityModel sing{conv, conv.measure(convergingPlane()), vec3(0, 1, 0)};
   EXPECT_EQ(code([&] { vpProximityStability::closedLoopNew(good, sing); }), vpProximityException::degenerateGeometry);
   EXPECT_EQ(code([&] { vpMatrix A, B; vpProximityStability::decomposeClassical(good, sing, A, B); }),
             vpProximityException::degenerateGeometry);
   EXPECT_EQ(code([&] { vpProximityStability::analyse(vpMatrix(2, 3)); }), vpProximityException::badDimension);
+}
+
+// ---------------------------------------------------------------- the one stability call
+namespace
+{
+namespace K = vpProximityKernel;
+
+// The criterion as src/casestudy/vpClosedLoop.cpp computed it before evaluate() existed (step 4):
+// true reduced model, the eq. (21) test, true L_e, M = L_e times the task's inverse, gershgorin.
+bool runnersCriterion(const vpProximityArray &trueArray, const vpColVector &deltaTrue, const vpColVector &nT,
+                      const vpServoProximity &task, K::Gershgorin &gersh, K::Mat3 &Mout)
+{
+  K::VecN deltaTrueK(static_cast<Eigen::Index>(deltaTrue.size()));
+  for (unsigned int i = 0; i < deltaTrue.size(); ++i)
+    deltaTrueK[i] = deltaTrue[i];
+  const K::Vec3 nTk(nT[0], nT[1], nT[2]);
+  K::Reduced trueReduced;
+  if (K::reduce(trueArray.geometry(), deltaTrueK, nTk, trueReduced) != K::Status::Ok)
+    return false;
+  double lScale = 0.0;
+  const double lTrue = K::lValue(trueReduced, &lScale);
+  if (!(std::fabs(lTrue) >= K::kMinRelativeL * lScale) || !(lScale > 0.0))
+    return false;
+  K::Mat36 Ltrue;
+  K::interaction(trueReduced, Ltrue);
+  const K::Mat3 M = Ltrue * task.inverse();
+  K::gershgorin(M, gersh);
+  Mout = M;
+  return true;
+}
+}  // namespace
+
+TEST(ProximityStability, EvaluateGivesTheRunnersCriterionBitForBit)
+{
+  std::mt19937 rng(520);
+  for (const vpProximityArray &a : arrays())
+    for (auto law : {vpServoProximity::CLASSICAL_PSEUDO_INVERSE, vpServoProximity::NEW_GENERALIZED_INVERSE})
+      for (int t = 0; t < 300; ++t) {
+        const Case k = randomCase(a, rng, 30.0);
+        vpServoProximity task(k.estArray);
+        task.setLambda(0.8);
+        task.setControlLaw(law);
+        task.setDesiredReadings(a.desiredReadings(0.2));
+        task.computeControlLaw(k.measDelta, k.nh);
+        K::Gershgorin ref;
+        K::Mat3 Mref;
+        ASSERT_TRUE(runnersCriterion(k.trueArray, k.trueDelta, k.n, task, ref, Mref));
+
+        vpProximityStabilityWorkspace ws;
+        ASSERT_EQ(vpProximityStability::evaluate(k.trueArray, k.trueDelta, k.n, task, ws), vpProximityStability::OK);
+        EXPECT_EQ(ws.status, vpProximityStability::OK);
+        EXPECT_EQ(ws.criterion(), ref.criterion) << "config " << t;  // the same bits
+        EXPECT_EQ(ws.lambdaMin(), ref.lambdaMin) << "config " << t;
+        EXPECT_TRUE(ws.M == Mref);
+
+        // the variant that computes the estimated inverse itself: the bits of the task's inverse()
+        vpProximityStabilityWorkspace ws2;
+        ASSERT_EQ(vpProximityStability::evaluate(k.trueArray, k.estArray, k.trueDelta, k.n, k.measDelta, k.nh, law, ws2),
+                  vpProximityStability::OK);
+        EXPECT_EQ(ws2.criterion(), ref.criterion) << "config " << t;
+        EXPECT_EQ(ws2.lambdaMin(), ref.lambdaMin) << "config " << t;
+        EXPECT_TRUE(ws2.Lminus == task.step().Lminus);
+        EXPECT_TRUE(ws2.Lplus == task.step().Lplus);
+
+        // and the analysis of the same M by the throwing API (eq. (28)/(29) and analyse)
+        const vpProximityModel truth{k.trueArray, k.trueDelta, k.n}, est{k.estArray, k.measDelta, k.nh};
+        const vpMatrix Mp = law == vpServoProximity::CLASSICAL_PSEUDO_INVERSE
+                                ? vpProximityStability::closedLoopClassical(truth, est)
+                                : vpProximityStability::closedLoopNew(truth, est);
+        const vpStabilityResult r = vpProximityStability::analyse(Mp);
+        EXPECT_NEAR(r.criterion, ws.criterion(), 1e-12);
+        EXPECT_NEAR(r.lambdaMin, ws.lambdaMin(), 1e-12);
+      }
+}
+
+TEST(ProximityStability, EvaluateStatuses)
+{
+  const vpProximityArray good = vpProximityArray::paperMinimal();
+  const vpColVector d = good.desiredReadings(0.2), n = vec3(0, 1, 0);
+  vpServoProximity task(good);
+  task.setDesiredDistance(0.2);
+  task.computeControlLaw(d, n);
+  vpProximityStabilityWorkspace ws;
+  using S = vpProximityStability;
+  EXPECT_EQ(S::evaluate(good, d, n, task, ws), S::OK);
+  EXPECT_NEAR(ws.criterion(), 1.0, 1e-12);  // perfect model: M = I
+  // true L_e singular: the converging rays on the plane through their common point
+  const vpProximityArray conv = convergingArray();
+  const vpColVector dc = conv.measure(convergingPlane());
+  EXPECT_EQ(S::evaluate(conv, dc, n, task, ws), S::TRUE_SINGULAR);
+  EXPECT_LT(std::fabs(ws.lTrue), K::kMinRelativeL * ws.lTrueScale);
+  EXPECT_EQ(S::evaluate(good, conv, d, n, dc, n, vpServoProximity::NEW_GENERALIZED_INVERSE, ws), S::ESTIMATED_SINGULAR);
+  // not facing, invalid normal, non-finite, dimensions
+  EXPECT_EQ(S::evaluate(good, d, vec3(0, -1, 0), task, ws), S::TRUE_NOT_FACING);
+  EXPECT_EQ(ws.badSensor, 0);
+  EXPECT_EQ(S::evaluate(good, good, d, n, d, vec3(1, 0, 0), vpServoProximity::NEW_GENERALIZED_INVERSE, ws),
+            S::ESTIMATED_NOT_FACING);
+  EXPECT_EQ(S::evaluate(good, d, vec3(0, 2, 0), task, ws), S::TRUE_INVALID_NORMAL);
+  EXPECT_EQ(S::evaluate(good, good, d, n, d, vec3(0, 0.5, 0), vpServoProximity::CLASSICAL_PSEUDO_INVERSE, ws),
+            S::ESTIMATED_INVALID_NORMAL);
+  vpColVector dn = d;
+  dn[2] = std::nan("");
+  EXPECT_EQ(S::evaluate(good, dn, n, task, ws), S::NON_FINITE);
+  EXPECT_EQ(ws.badSensor, 2);
+  vpProximity::Mat63 inf = task.inverse();
+  inf(0, 0) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(S::evaluate(good, d, n, inf, ws), S::NON_FINITE);
+  EXPECT_EQ(S::evaluate(good, vpColVector(4, 0.1), n, task, ws), S::BAD_DIMENSION);
+  EXPECT_EQ(ws.status, S::BAD_DIMENSION);
+  EXPECT_STRNE(S::toString(S::TRUE_SINGULAR), S::toString(S::ESTIMATED_SINGULAR));
+}
+
+TEST(ProximityStability, DecompositionsEqualProductsOnNonRingLayouts)
+{
+  // eq. (30)-(38) (as corrected at the top of vpProximityStability.cpp) against the products of
+  // eq. (28)-(29), on layouts that are not rings: the closed forms do not assume rings.
+  std::mt19937 rng(530);
+  std::vector<std::vector<vpThinFieldSensor>> layouts{plateSensors(), prototypeSensors()};
+  for (int k = 0; k < 4; ++k)
+    layouts.push_back(randomLayout(4 + static_cast<unsigned int>(k), rng));
+  for (const auto &sensors : layouts) {
+    const vpMatrix C = sensors.size() == 4 ? vpProximityArray::redundantC() : randomC(static_cast<unsigned int>(sensors.size()), rng);
+    const vpProximityArray a(sensors, C);
+    for (int t = 0; t < 20; ++t) {
+      const Config c = randomConfig(a, rng, 30.0);
+      const vpProximityArray est = a.withSensors(perturbSensors(sensors, rng));
+      const vpColVector nh = tiltNormal(c.n, 10.0, rng);
+      bool facing = true;
+      for (const vpThinFieldSensor &s : est.getSensors())
+        facing = facing && vpColVector::dotProd(nh, s.getAxis()) < -0.05;
+      if (!facing)
+        continue;
+      const vpProximityModel truth{a, c.delta, c.n}, model{est, c.delta, nh};
+      const vpMatrix Mp = vpProximityStability::closedLoopClassical(truth, model);
+      const vpMatrix Mn = vpProximityStability::closedLoopNew(truth, model);
+      vpMatrix A, B;
+      vpProximityStability::decomposeClassical(truth, model, A, B);
+      EXPECT_TRUE(nearVp(A + B, Mp, 3, 3, 1e-9, 1e-9)) << "N = " << a.size();
+      EXPECT_TRUE(nearVp(vpProximityStability::decomposeNew(truth, model), Mn, 3, 3, 1e-9, 1e-9));
+      EXPECT_NEAR(vpProximityStability::gershgorinClassical(truth, model).criterion,
+                  vpProximityStability::analyse(Mp).criterion, 1e-9);
+      EXPECT_NEAR(vpProximityStability::gershgorinNew(truth, model).criterion,
+                  vpProximityStability::analyse(Mn).criterion, 1e-9);
+    }
+  }
+}
+
+TEST(ProximityStability, ModelOwnsItsArray)
+{
+  // A model built from a temporary array stays valid (the array is held by value; copies share
+  // the immutable description). Under AddressSanitizer a dangling reference would be reported.
+  const vpColVector n = vec3(0, 1, 0);
+  const vpProximityModel truth{vpProximityArray::paperRedundant(), vpProximityArray::paperRedundant().desiredReadings(0.2), n};
+  const vpProximityModel est{vpProximityArray::paperRedundant(), truth.delta, n};
+  const vpMatrix M = vpProximityStability::closedLoopNew(truth, est);
+  vpMatrix I3;
+  I3.eye(3);
+  EXPECT_TRUE(nearVp(M, I3, 3, 3, 0.0, 1e-12));
+  const vpProximityArray a = vpProximityArray::paperMinimal();
+  const vpProximityArray b = a;
+  EXPECT_EQ(&a.geometry(), &b.geometry());  // shared, not copied
 }

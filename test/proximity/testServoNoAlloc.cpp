@@ -8,6 +8,8 @@
 #include <memory>
 #include <new>
 
+#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityStability.h>
 #include <visp_proximity/vpServoProximity.h>
 
 #include "vpProxTestUtils.h"
@@ -89,26 +91,41 @@ TEST(ServoNoAlloc, ControlStepDoesNotAllocate)
         }
 }
 
-TEST(ServoNoAlloc, ReportStepTime)
+TEST(ServoNoAlloc, JointStepSecondaryTasksAndStabilityDoNotAllocate)
 {
   VPPROX_REQUIRE_MALLOC_HOOK();
-  // Informative timing (not a benchmark; bench/ does that): mean time of one control step.
-  const vpProximityArray a = vpProximityArray::paperRedundant();
-  vpServoProximity task(a);
-  task.setDesiredDistance(0.2);
-  const vpColVector n = vec3(0.2, 0.97, 0.1).normalize();
-  const vpColVector delta = a.measure(vpPlane(n[0], n[1], n[2], 0.4));
-  vpColVector v(6);
-  const int N = 200000;
-  double acc = 0.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < N; ++k) {
-    task.computeControlLaw(delta, n, v);
-    acc += v[0];
-  }
-  const auto t1 = std::chrono::steady_clock::now();
-  const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / N;
-  std::cout << "[ info ] vpServoProximity::computeControlLaw (redundant, classical): " << us << " us/step"
-            << " (checksum " << acc << ")" << std::endl;
-  EXPECT_TRUE(std::isfinite(acc));
+  std::mt19937 rng(70);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  vpMatrix eJe(6, 7);
+  for (unsigned int i = 0; i < 6; ++i)
+    for (unsigned int j = 0; j < 7; ++j)
+      eJe[i][j] = U(rng);
+  for (const auto &a : {vpProximityArray::paperMinimal(), vpProximityArray::paperRedundant()})
+    for (auto law : {vpServoProximity::CLASSICAL_PSEUDO_INVERSE, vpServoProximity::NEW_GENERALIZED_INVERSE}) {
+      vpServoProximity task(a);
+      task.setDesiredDistance(0.2);
+      task.setControlLaw(law);
+      task.set_EVe(vpHomogeneousMatrix(0.01, 0.02, 0.03, 0.1, 0.2, 0.3));
+      const vpColVector n = vec3(0.2, 0.97, 0.1).normalize();
+      const vpColVector delta = a.measure(vpPlane(n[0], n[1], n[2], 0.4));
+      vpColVector qdot(7), q2(7), z(7, 0.1), q(7, 0.0), qmin(7, -1.0), qmax(7, 1.0), v(6);
+      q[2] = 0.95;
+      vpProximityStabilityWorkspace ws;
+      task.set_eJe(eJe);
+      task.computeJointControlLaw(delta, n, qdot);  // warm-up
+      const long before = g_allocs;
+      for (int k = 0; k < 100; ++k) {
+        task.set_eJe(eJe);
+        task.computeJointControlLaw(delta, n, qdot);
+        task.computeSecondaryTask(z, q2);
+        task.computeSecondaryTask(z, z, q2);
+        task.computeJointLimitAvoidance(q, qdot, qmin, qmax, q2);
+        vpProximityStability::evaluate(a, delta, n, task.getCartesianInverse(), ws);
+        task.computeControlLaw(delta, n, v);
+        vpProximityStability::evaluate(a, delta, n, task, ws);
+        vpProximityStability::evaluate(a, a, delta, n, delta, n, law, ws);
+      }
+      EXPECT_EQ(g_allocs - before, 0) << "allocations in the joint step, the secondary tasks or evaluate()";
+      EXPECT_EQ(ws.status, vpProximityStability::OK);
+    }
 }

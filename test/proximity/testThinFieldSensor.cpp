@@ -98,5 +98,6 @@ TEST(ThinFieldSensor, BadInputsThrow)
   EXPECT_EQ(code([&] { s.interaction(0.1, vpColVector(2, 0.0)); }), vpProximityException::badDimension);
   EXPECT_EQ(code([&] { s.interaction(std::nan(""), vec3(0, 1, 0)); }), vpProximityException::noIntersection);
   EXPECT_EQ(code([&] { vpThinFieldSensor::fromRing(-0.1, 0, 0); }), vpProximityException::badParameter);
-  EXPECT_EQ(code([&] { vpThinFieldSensor(vec3(0, 0, 0), vec3(0, 2, 0)); }), vpProximityException::badParameter);
+  EXPECT_EQ(code([&] { vpThinFieldSensor(vec3(0, 0, 0), vec3(0, 2, 0)); }), vpProximityException::axisNotUnit);
+  EXPECT_EQ(code([&] { vpThinFieldSensor(vec3(0, std::nan(""), 0), vec3(0, 1, 0)); }), vpProximityException::badParameter);
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
@@ -118,6 +119,20 @@ inline std::vector<vpRingExtrinsics> randomExtrinsics(unsigned int n, std::mt199
   return x;
 }
 
+/*! A valid array whose three rays meet at P = (0, -0.2, 0): regular for most planes, but on the
+    plane y = -0.2 (convergingPlane()) every hit is P and L_e has rank 1 (l = 0, eq. (21)). */
+inline vpProximityArray convergingArray()
+{
+  const vpColVector P = vec3(0.0, -0.2, 0.0);
+  std::vector<vpThinFieldSensor> s;
+  for (const vpColVector &S : {vec3(-0.05, 0.0, 0.05), vec3(0.05, 0.0, 0.05), vec3(0.0, 0.0, -0.05)}) {
+    vpColVector a = P - S;
+    s.emplace_back(S, a.normalize());
+  }
+  return vpProximityArray(s);
+}
+inline vpPlane convergingPlane() { return vpPlane(0.0, 1.0, 0.0, 0.2); }
+
 /*! Read-only (i,j) view of a ViSP matrix or vector, for nearMatrix of vpTestCompare.h. */
 struct VpView {
   const vpArray2D<double> &m;
@@ -140,5 +155,77 @@ inline double maxAbs(const vpMatrix &M)
     for (unsigned int j = 0; j < M.getCols(); ++j)
       m = std::max(m, std::fabs(M[i][j]));
   return m;
+}
+}  // namespace vpprox_test
+
+namespace vpprox_test
+{
+/*! Unit vector at angle \p tiltDeg from \p axis, toward the direction of azimuth \p phi about it. */
+inline vpColVector tiltedFrom(const vpColVector &axis, double tiltDeg, double phi)
+{
+  vpColVector a = axis;
+  a.normalize();
+  vpColVector u = vpColVector::crossProd(a, std::fabs(a[0]) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0));
+  u.normalize();
+  const vpColVector w = vpColVector::crossProd(a, u);
+  const double t = vpMath::rad(tiltDeg);
+  vpColVector out = a * std::cos(t) + (u * std::cos(phi) + w * std::sin(phi)) * std::sin(t);
+  return out.normalize();
+}
+
+/*! A flat plate in the x-z plane of F_E at y = -1 cm: sensors at the corners of a square of side
+    \p side (m), numbered (-x,+z), (+x,+z), (-x,-z), (+x,-z) as the C of eq. (9) expects (rows:
+    x difference, z difference, sum), axes -y tilted \p tiltDeg outward (diverging rays). */
+inline std::vector<vpThinFieldSensor> plateSensors(double side = 0.08, double tiltDeg = 15.0)
+{
+  std::vector<vpThinFieldSensor> s;
+  const double h = 0.5 * side;
+  for (const auto &xz : {std::pair<double, double>{-h, h}, {h, h}, {-h, -h}, {h, -h}}) {
+    const vpColVector S = vec3(xz.first, -0.01, xz.second);
+    // tiltedFrom((0,-1,0), t, phi) leans toward (-sin phi, 0, cos phi): outward for phi = atan2(-x, z)
+    s.emplace_back(S, tiltedFrom(vec3(0, -1, 0), tiltDeg, std::atan2(-xz.first, xz.second)));
+  }
+  return s;
+}
+
+/*! A plausible layout of a real prototype (the IROS 2022 one is not described in the paper; this is
+    our guess at a 3D-printed mount): the four sensors of Table I's redundant array on their two
+    rings, each axis pitched 10 deg out of the ring plane (away from the other ring) and every
+    origin 5 mm further out, as a printed holder would place them. */
+inline std::vector<vpThinFieldSensor> prototypeSensors()
+{
+  std::vector<vpThinFieldSensor> s;
+  const double r = 0.075, d = 0.055, pitch = vpMath::rad(10.0);
+  for (const auto &ad : {std::pair<double, double>{250.0, d}, {290.0, d}, {250.0, -d}, {290.0, -d}}) {
+    const double a = vpMath::rad(ad.first), z = ad.second;
+    const double sz = z > 0 ? 1.0 : -1.0;
+    s.emplace_back(vec3(r * std::cos(a), r * std::sin(a), z),
+                   vec3(std::cos(pitch) * std::cos(a), std::cos(pitch) * std::sin(a), sz * std::sin(pitch)));
+  }
+  return s;
+}
+
+/*! Random layout: N origins uniform in a 10 cm cube around F_E's origin, axes within 30 deg of -y. */
+inline std::vector<vpThinFieldSensor> randomLayout(unsigned int n, std::mt19937 &rng)
+{
+  std::uniform_real_distribution<double> U(-0.05, 0.05), Ut(0.0, 30.0), Up(0.0, 2.0 * M_PI);
+  std::vector<vpThinFieldSensor> s;
+  for (unsigned int i = 0; i < n; ++i)
+    s.emplace_back(vec3(U(rng), U(rng), U(rng)), tiltedFrom(vec3(0, -1, 0), Ut(rng), Up(rng)));
+  return s;
+}
+
+/*! Perturbed sensors (an estimated model): origins moved up to \p dS (m) per coordinate, axes tilted
+    up to \p dAxisDeg. */
+inline std::vector<vpThinFieldSensor> perturbSensors(const std::vector<vpThinFieldSensor> &s, std::mt19937 &rng,
+                                                     double dS = 0.005, double dAxisDeg = 5.0)
+{
+  std::uniform_real_distribution<double> U(-1.0, 1.0), Ut(0.0, 1.0), Up(0.0, 2.0 * M_PI);
+  std::vector<vpThinFieldSensor> out;
+  for (const vpThinFieldSensor &x : s) {
+    const vpColVector S = x.getOrigin() + vec3(dS * U(rng), dS * U(rng), dS * U(rng));
+    out.emplace_back(S, tiltedFrom(x.getAxis(), dAxisDeg * Ut(rng), Up(rng)));
+  }
+  return out;
 }
 }  // namespace vpprox_test
