@@ -6,3 +6,10 @@ vpprox_set_warnings(vpprox_case)
 add_executable(vpprox_stability_map vpprox_stability_map.cpp)
 target_link_libraries(vpprox_stability_map PRIVATE casestudy CLI11::CLI11)
 vpprox_set_warnings(vpprox_stability_map)
+
+# Example (issue 17, item 4): the proximity servo loop against vpRobot, on the simulated Panda (and
+# on vpRobotFranka where ViSP has libfranka). Built with the project; installed as a source example.
+add_executable(servo_on_robot examples/servo_on_robot.cpp)
+target_link_libraries(servo_on_robot PRIVATE proximity sim)
+vpprox_set_warnings(servo_on_robot)
+install(FILES examples/servo_on_robot.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/visp_proximity/examples)

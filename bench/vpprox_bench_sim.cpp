@@ -78,6 +78,7 @@ struct Scene {
     robot.set_flMe(vpHomogeneousMatrix(vpTranslationVector(0.0, 0.0, 0.05),
                                        vpRotationMatrix(vpRxyzVector(vpMath::rad(-90.0), 0.0, 0.0))));
     robot.setPosition(q0());
+    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     vpRotationMatrix eRt;  // columns x_t = x_E, y_t = -z_E, z_t = y_E (the board faces the array)
     eRt[0][0] = 1.0; eRt[0][1] = 0.0;  eRt[0][2] = 0.0;
     eRt[1][0] = 0.0; eRt[1][1] = 0.0;  eRt[1][2] = 1.0;
@@ -159,11 +160,11 @@ void stabilityCriterion(Scene &s, ControlScratch &c)
   K::taskError(s.array.geometry(), c.deltaTrueK, s.deltaStarK, c.eTrue);
 }
 #ifdef VPPROX_BENCH_RUNCASE
-// Step 6 of the runner: the arm's capsules against the board (geometric, vpCapsuleTouchingBoard).
+// Step 6 of the runner: the arm's capsules against the board (geometric, vpSimBoard::firstCapsuleTouching).
 int collisionCheck(Scene &s, ControlScratch &c)
 {
   s.robot.fillSnapshot(c.snap);
-  return vpCapsuleTouchingBoard(c.snap, s.tMfCheck, 0.8, 0.8);
+  return vpSimBoard::firstCapsuleTouching(c.snap, s.tMfCheck, 0.8, 0.8);
 }
 #endif
 void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
@@ -316,7 +317,7 @@ void BM_SimLogRow(benchmark::State &state)
 BENCHMARK(BM_SimLogRow)->Unit(benchmark::kMicrosecond);
 
 #ifdef VPPROX_BENCH_RUNCASE
-// The runner's per-control-step collision check: robot.fillSnapshot + vpCapsuleTouchingBoard.
+// The runner's per-control-step collision check: robot.fillSnapshot + vpSimBoard::firstCapsuleTouching.
 void BM_SimCollisionCheck(benchmark::State &state)
 {
   Scene s(false);
@@ -591,6 +592,7 @@ bool vpproxBenchSimCheck()
     p.solverIterations = mlcp ? 50 : it;
     vpRobotPandaSim robot(model(), p);
     robot.setPosition(q);
+    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     vpColVector qd(7), qr(7), vr(7);
     for (unsigned i = 0; i < 7; ++i) qd[i] = kQdot[i];
     robot.setVelocity(vpRobot::JOINT_STATE, qd);

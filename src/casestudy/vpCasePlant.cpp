@@ -45,6 +45,7 @@ public:
     m_robot.set_flMe(scene.flMe());
     m_robot.setTarget(scene.fMt(), scene.targetWidth(), scene.targetHeight());
     m_robot.setPosition(scene.initialJoints());  // IK of the initial pose, checked reachable by vpCaseScene
+    m_robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   }
   vpCasePlantKind kind() const override { return vpCasePlantKind::bullet; }
   const vpSimSensorPlatform &platform() const override { return m_robot; }

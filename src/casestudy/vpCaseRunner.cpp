@@ -20,36 +20,6 @@ const char *toString(vpSimRangeStatus s)
   return "unknown";
 }
 
-// First capsule of the snapshot that touches the board (plane z = 0 of F_T, |x| <= w/2, |y| <= h/2),
-// or -1. A segment is closest to a plane at an end point or where it crosses it; the board's edges
-// are widened by the radius (conservative by at most a radius at the corners).
-int vpCapsuleTouchingBoard(const vpSceneSnapshot &snap, const vpHomogeneousMatrix &tMf, double w, double h)
-{
-  for (std::size_t c = 0; c < snap.capsules.size(); ++c) {
-    const vpSnapshotCapsule &cap = snap.capsules[c];
-    double a[3], b[3];
-    for (int r = 0; r < 3; ++r) {
-      a[r] = tMf[r][3];
-      b[r] = tMf[r][3];
-      for (int k = 0; k < 3; ++k) {
-        a[r] += tMf[r][k] * cap.p0[k];
-        b[r] += tMf[r][k] * cap.p1[k];
-      }
-    }
-    auto inside = [&](const double *p, double margin) {
-      return std::fabs(p[0]) <= 0.5 * w + margin && std::fabs(p[1]) <= 0.5 * h + margin;
-    };
-    if ((std::fabs(a[2]) < cap.radius && inside(a, cap.radius)) || (std::fabs(b[2]) < cap.radius && inside(b, cap.radius)))
-      return static_cast<int>(c);
-    if ((a[2] > 0) != (b[2] > 0)) {  // crosses the plane
-      const double s = a[2] / (a[2] - b[2]);
-      const double p[3] = {a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), 0.0};
-      if (inside(p, cap.radius)) return static_cast<int>(c);
-    }
-  }
-  return -1;
-}
-
 vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
 {
   vpClosedLoop loop(cfg, spec);

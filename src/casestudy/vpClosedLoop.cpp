@@ -12,6 +12,7 @@
 #include <visp_proximity/vpProximityStability.h>
 #include <visp_proximity/vpServoProximity.h>
 #include <visp_proximity/sim/vpSceneRenderer.h>
+#include <visp_proximity/sim/vpSimBoard.h>
 
 #include <casestudy/vpCaseNormalEstimate.h>
 #include <casestudy/vpCaseScene.h>
@@ -68,8 +69,7 @@ struct vpClosedLoop::Impl {
   double lastAbove{0.0};  // last time max_i |e_true_i| >= threshold (set at the first logged row)
 
   Impl(const vpCaseConfig &c, const vpRunSpec &s)
-    : cfg(c), spec(s), trueArray(vpCaseScene::makeArray(c.array(s.array), c.array(s.array).sensors)),
-      estArray(vpCaseScene::makeArray(c.array(s.array), c.caseById(s.caseId).estimatedExtrinsics(c.array(s.array)))),
+    : cfg(c), spec(s), trueArray(vpCaseScene::makeArray(c, s.array)), estArray(vpCaseScene::makeArray(c, s.array, s.caseId)),
       N(trueArray.size()), scene(c, s.plant == vpCasePlantKind::bullet),
       plant(vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)), task(estArray), fNormal(column(scene.fMt(), 2)),
       delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7)
@@ -300,7 +300,7 @@ bool vpClosedLoop::Impl::controlStep()
   // 6. Collision of the arm (or the array's body) with the board (the simulated contact dynamics
   //    are off by default: touching the target is a fault of the run, not part of the task).
   plant->fillSnapshot(collisionSnap);
-  if (const int hit = vpCapsuleTouchingBoard(collisionSnap, tMf, scene.targetWidth(), scene.targetHeight()); hit >= 0) {
+  if (const int hit = vpSimBoard::firstCapsuleTouching(collisionSnap, tMf, scene.targetWidth(), scene.targetHeight()); hit >= 0) {
     stop(vpRunStatus::Collision,
          "capsule of link " + std::to_string(collisionSnap.capsules[hit].link) + " touches the target board" + at(t));
     return false;

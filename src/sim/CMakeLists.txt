@@ -6,6 +6,8 @@ add_library(sim
   vpSimProximitySensors.cpp
   vpSimKinematicEndEffector.cpp
   vpSceneRenderer.cpp
+  vpSimBoard.cpp
+  vpPandaPaperScene.cpp
 )
 add_library(visp_proximity::sim ALIAS sim)
 set_target_properties(sim PROPERTIES OUTPUT_NAME visp_proximity_sim EXPORT_NAME sim)
@@ -14,5 +16,14 @@ target_include_directories(sim PUBLIC
 target_link_libraries(sim PUBLIC proximity visp_robot opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
                           PRIVATE PkgConfig::BULLET yaml-cpp)
 vpprox_set_warnings(sim)
+# Where vpPandaModel::loadDefault() finds panda.yaml. Users of the target get the package's data
+# directory as VISP_PROXIMITY_PACKAGE_DATA_DIR (read by vpPandaModel.h): the installed
+# <prefix>/share/visp_proximity/data (relocated with the package), or the source data/ in this
+# build tree. The library itself falls back on the configured install prefix, then the source tree.
+target_compile_definitions(sim
+  PUBLIC $<BUILD_INTERFACE:VISP_PROXIMITY_PACKAGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data">
+         $<INSTALL_INTERFACE:VISP_PROXIMITY_PACKAGE_DATA_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/visp_proximity/data">
+  PRIVATE VPPROX_SIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/visp_proximity/data"
+          VPPROX_SIM_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 install(TARGETS sim EXPORT visp_proximityTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,12 +1,18 @@
 #include <visp_proximity/sim/vpPandaModel.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
 #include <visp_proximity/sim/vpSimException.h>
+
+#include <visp3/core/vpThetaUVector.h>
 
 #include "vpSimDetail.h"
 
@@ -348,4 +354,52 @@ vpMatrix vpPandaModel::get_eJe(const vpColVector &q, const vpHomogeneousMatrix &
   vpMatrix out;
   toVp(J, out);
   return out;
+}
+
+std::string vpPandaModel::defaultModelFile(const std::string &packageDataDir)
+{
+  std::vector<std::string> dirs;
+  if (const char *env = std::getenv("VISP_PROXIMITY_DATA_DIR"); env && *env)
+    dirs.emplace_back(env);
+  if (!packageDataDir.empty())
+    dirs.push_back(packageDataDir);
+  dirs.emplace_back(VPPROX_SIM_INSTALL_DATA_DIR);  // the configured install prefix (compile definition)
+  dirs.emplace_back(VPPROX_SIM_SOURCE_DATA_DIR);   // the source tree this library was built from
+  std::string tried;
+  for (const std::string &d : dirs) {
+    const std::string file = d + "/panda.yaml";
+    if (std::ifstream(file).good())
+      return file;
+    tried += (tried.empty() ? "" : ", ") + file;
+  }
+  throw vpSimException(vpSimException::badModelFile, "vpPandaModel::defaultModelFile: no panda.yaml found (tried " + tried +
+                                                         "); set VISP_PROXIMITY_DATA_DIR or use vpPandaModel::load(file)");
+}
+
+vpPandaModel vpPandaModel::loadDefault(const std::string &packageDataDir) { return load(defaultModelFile(packageDataDir)); }
+
+bool vpPandaModel::inverseKinematics(const vpHomogeneousMatrix &flMe, const vpHomogeneousMatrix &fMe_target,
+                                     const vpColVector &seed, vpColVector &q) const
+{
+  checkJoints(seed, "vpPandaModel::inverseKinematics seed");
+  q = seed;
+  const vpColVector qMin = getQMin(), qMax = getQMax();
+  for (int it = 0; it < 500; ++it) {
+    const vpHomogeneousMatrix fMe = get_fMflange(q) * flMe;
+    // Error twist in F_0: position error of the origin of F_E, rotation error theta u of fRe* fRe^T.
+    Eigen::Matrix<double, 6, 1> err;
+    for (int r = 0; r < 3; ++r) err[r] = fMe_target[r][3] - fMe[r][3];
+    const vpThetaUVector tu(fMe_target.getRotationMatrix() * fMe.getRotationMatrix().t());
+    for (int r = 0; r < 3; ++r) err[3 + r] = tu[r];
+    if (err.norm() < 1e-10) return withinLimits(q);
+    const vpMatrix J = get_fJe(q, flMe);
+    Eigen::Matrix<double, 6, 7> Je;
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 7; ++c) Je(r, c) = J[r][c];
+    // Damped least squares (lambda^2 = 1e-6): well defined near singular configurations.
+    const Eigen::Matrix<double, 6, 6> A = Je * Je.transpose() + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 7, 1> dq = Je.transpose() * A.ldlt().solve(err);
+    for (int j = 0; j < 7; ++j) q[j] = std::min(qMax[j], std::max(qMin[j], q[j] + dq[j]));
+  }
+  return false;
 }

@@ -20,6 +20,8 @@
 #include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
 
 #include <visp3/core/vpPoseVector.h>
+#include <visp3/core/vpVelocityTwistMatrix.h>
+#include <visp3/robot/vpRobotException.h>
 
 #include <visp_proximity/sim/vpSimException.h>
 
@@ -148,6 +150,10 @@ struct vpRobotPandaSim::Impl {
   vpHomogeneousMatrix flMe;
   Eigen::Matrix3d flRe{Eigen::Matrix3d::Identity()};
   Eigen::Vector3d flTe{Eigen::Vector3d::Zero()};
+  vpHomogeneousMatrix eMc;  // tool frame F_C in F_E
+  double samplingTime{0.0};         // s, the control period of setVelocity()
+  unsigned int samplingSteps{0};    // physics steps per setVelocity()
+  vpColVector qDisplacementRef;     // joints at the previous getDisplacement()
   Mode mode{Mode::Joint};
   Vec7 qdotCommand{Vec7::Zero()};  // JOINT_STATE command (saturated)
   Vec6 twistCommand{Vec6::Zero()}; // Cartesian command (saturated), in F_E or F_0
@@ -435,7 +441,66 @@ vpRobotPandaSim::vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSi
   if (!(std::isfinite(params.targetThickness) && params.targetThickness > 0.0))
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSimParams::targetThickness = " + num(params.targetThickness) + ", must be > 0");
   m_impl->build();
+  // vpRobot's Cartesian limits start at the model's (the saturation uses the smaller of the two).
+  maxTranslationVelocity = model.data().vMax;
+  maxRotationVelocity = model.data().wMax;
   setPosition(vpPandaModel::getQNeutral());
+  vpRobotPandaSim::init();
+}
+
+void vpRobotPandaSim::init()
+{
+  nDof = static_cast<int>(vpPandaModel::kDof);
+  eJeAvailable = 1;
+  fJeAvailable = 1;
+  stopCommand();
+  vpRobot::setRobotState(vpRobot::STATE_STOP);
+}
+
+void vpRobotPandaSim::stopCommand()
+{
+  m_impl->mode = Impl::Mode::Joint;
+  m_impl->qdotCommand.setZero();
+  m_impl->cartesianScale = 1.0;
+}
+
+vpRobot::vpRobotStateType vpRobotPandaSim::setRobotState(const vpRobot::vpRobotStateType newState)
+{
+  switch (newState) {
+  case vpRobot::STATE_STOP:
+  case vpRobot::STATE_POSITION_CONTROL:
+    stopCommand();
+    break;
+  case vpRobot::STATE_VELOCITY_CONTROL:
+    if (getRobotState() != vpRobot::STATE_VELOCITY_CONTROL)
+      stopCommand();
+    break;
+  default:
+    throw vpRobotException(vpRobotException::wrongStateError,
+                           "vpRobotPandaSim::setRobotState: state " + std::to_string(static_cast<int>(newState)) +
+                               " is not simulated (STATE_STOP, STATE_VELOCITY_CONTROL, STATE_POSITION_CONTROL)");
+  }
+  return vpRobot::setRobotState(newState);
+}
+
+void vpRobotPandaSim::setSamplingTime(const double &delta_t)
+{
+  const double dt = m_impl->params.dt;
+  const double n = std::round(delta_t / dt);
+  if (!(std::isfinite(delta_t) && delta_t >= 0.0) || std::fabs(delta_t - n * dt) > 1e-9 * dt || n > 1e9)
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setSamplingTime delta_t = " + num(delta_t) +
+                                                           " s, allowed: >= 0 and a multiple of the physics step " + num(dt) + " s");
+  m_impl->samplingTime = delta_t;
+  m_impl->samplingSteps = static_cast<unsigned int>(n);
+}
+
+double vpRobotPandaSim::getSamplingTime() const { return m_impl->samplingTime; }
+
+void vpRobotPandaSim::checkVelocityState() const
+{
+  if (getRobotState() != vpRobot::STATE_VELOCITY_CONTROL)
+    throw vpRobotException(vpRobotException::wrongStateError, "vpRobotPandaSim: cannot send a velocity to the robot. "
+                                                              "Use setRobotState(vpRobot::STATE_VELOCITY_CONTROL) first.");
 }
 
 vpRobotPandaSim::~vpRobotPandaSim() = default;
@@ -459,7 +524,54 @@ void vpRobotPandaSim::setPosition(const vpColVector &q)
   m_impl->qdotCommand.setZero();
   m_impl->limitReached.reset();
   m_impl->updateTransforms();
+  m_impl->qDisplacementRef = q;
 }
+
+void vpRobotPandaSim::setPosition(const vpRobot::vpControlFrameType frame, const vpColVector &position)
+{
+  vpColVector q;
+  switch (frame) {
+  case vpRobot::JOINT_STATE:
+    q = position;
+    break;
+  case vpRobot::END_EFFECTOR_FRAME:
+  case vpRobot::REFERENCE_FRAME:
+  case vpRobot::TOOL_FRAME: {
+    checkFinite(position, 6, "vpRobotPandaSim::setPosition pose");
+    vpHomogeneousMatrix fMe(vpPoseVector(position[0], position[1], position[2], position[3], position[4], position[5]));
+    if (frame == vpRobot::TOOL_FRAME)
+      fMe = fMe * m_impl->eMc.inverse();
+    vpColVector qNow;
+    getPosition(vpRobot::JOINT_STATE, qNow);
+    if (!m_impl->model.inverseKinematics(m_impl->flMe, fMe, qNow, q))
+      throw vpSimException(vpSimException::badState, "vpRobotPandaSim::setPosition: pose (" + num(position[0]) + ", " +
+                                                         num(position[1]) + ", " + num(position[2]) + " m) not reachable "
+                                                         "within the joint limits (inverse kinematics did not converge)");
+    break;
+  }
+  default:
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setPosition: frame " + std::to_string(static_cast<int>(frame)) +
+                                                           " not supported (JOINT_STATE, END_EFFECTOR_FRAME, TOOL_FRAME, REFERENCE_FRAME)");
+  }
+  setPosition(q);
+  vpRobot::setRobotState(vpRobot::STATE_POSITION_CONTROL);
+}
+
+void vpRobotPandaSim::set_eMc(const vpHomogeneousMatrix &eMc)
+{
+  for (unsigned i = 0; i < 3; ++i)
+    for (unsigned j = 0; j < 4; ++j)
+      if (!std::isfinite(eMc[i][j]))
+        throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::set_eMc: entry (" + std::to_string(i) + "," +
+                                                               std::to_string(j) + ") is not finite");
+  if (!eMc.isAnHomogeneousMatrix(1e-9))
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::set_eMc: not a rigid transform (rotation not orthonormal)");
+  m_impl->eMc = eMc;
+}
+
+vpHomogeneousMatrix vpRobotPandaSim::get_eMc() const { return m_impl->eMc; }
+vpColVector vpRobotPandaSim::getJointMin() const { return m_impl->model.getQMin(); }
+vpColVector vpRobotPandaSim::getJointMax() const { return m_impl->model.getQMax(); }
 
 void vpRobotPandaSim::set_flMe(const vpHomogeneousMatrix &flMe)
 {
@@ -482,8 +594,10 @@ const vpHomogeneousMatrix &vpRobotPandaSim::get_flMe() const { return m_impl->fl
 
 void vpRobotPandaSim::setVelocity(const vpRobot::vpControlFrameType frame, const vpColVector &vel)
 {
+  checkVelocityState();
   Impl &I = *m_impl;
   const vpPandaModelData &d = I.model.data();
+  const double vMax = std::min(getMaxTranslationVelocity(), d.vMax), wMax = std::min(getMaxRotationVelocity(), d.wMax);
   switch (frame) {
   case vpRobot::JOINT_STATE:
     checkFinite(vel, 7, "vpRobotPandaSim::setVelocity(JOINT_STATE) qdot");
@@ -493,28 +607,41 @@ void vpRobotPandaSim::setVelocity(const vpRobot::vpControlFrameType frame, const
     I.cartesianScale = 1.0;
     break;
   case vpRobot::END_EFFECTOR_FRAME:
+  case vpRobot::TOOL_FRAME:
   case vpRobot::REFERENCE_FRAME: {
     checkFinite(vel, 6, frame == vpRobot::END_EFFECTOR_FRAME ? "vpRobotPandaSim::setVelocity(END_EFFECTOR_FRAME) v"
+                        : frame == vpRobot::TOOL_FRAME       ? "vpRobotPandaSim::setVelocity(TOOL_FRAME) v"
                                                              : "vpRobotPandaSim::setVelocity(REFERENCE_FRAME) v");
     Vec6 v;
     for (int i = 0; i < 6; ++i)
       v(i) = vel[static_cast<unsigned>(i)];
     const double nv = v.head<3>().norm(), nw = v.tail<3>().norm();
     double s = 1.0;
-    if (nv > d.vMax)
-      s = std::min(s, d.vMax / nv);
-    if (nw > d.wMax)
-      s = std::min(s, d.wMax / nw);
+    if (nv > vMax)
+      s = std::min(s, vMax / nv);
+    if (nw > wMax)
+      s = std::min(s, wMax / nw);
     I.twistCommand = s * v;
+    if (frame == vpRobot::TOOL_FRAME) {
+      // The twist of F_C in F_C as the twist of F_E in F_E: eVc v_c (F_C is fixed on F_E).
+      const vpVelocityTwistMatrix eVc(I.eMc);
+      for (int r = 0; r < 6; ++r) {
+        I.twistCommand(r) = 0.0;
+        for (int c = 0; c < 6; ++c)
+          I.twistCommand(r) += eVc[static_cast<unsigned>(r)][static_cast<unsigned>(c)] * s * v(c);
+      }
+    }
     I.cartesianScale = s;
-    I.mode = (frame == vpRobot::END_EFFECTOR_FRAME) ? Impl::Mode::EndEffector : Impl::Mode::Reference;
+    I.mode = (frame == vpRobot::REFERENCE_FRAME) ? Impl::Mode::Reference : Impl::Mode::EndEffector;
     break;
   }
   default:
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setVelocity: frame " + std::to_string(static_cast<int>(frame)) +
-                                                           " not supported (JOINT_STATE, END_EFFECTOR_FRAME, REFERENCE_FRAME)");
+                                                           " not supported (JOINT_STATE, END_EFFECTOR_FRAME, TOOL_FRAME, REFERENCE_FRAME)");
   }
   I.lastScale = I.cartesianScale;
+  if (I.samplingSteps > 0)
+    step(I.samplingSteps);
 }
 
 double vpRobotPandaSim::getCommandScale() const { return m_impl->lastScale; }
@@ -553,11 +680,46 @@ void vpRobotPandaSim::getPosition(const vpRobot::vpControlFrameType frame, vpCol
   if (frame == vpRobot::JOINT_STATE) {
     position.resize(7, false);
     m_impl->readJoints(position.data, nullptr);
-  } else if (frame == vpRobot::END_EFFECTOR_FRAME || frame == vpRobot::REFERENCE_FRAME) {
-    position = vpColVector(vpPoseVector(get_fMe()));
   } else {
-    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::getPosition: frame " + std::to_string(static_cast<int>(frame)) + " not supported");
+    vpPoseVector p;
+    getPosition(frame, p);
+    position = vpColVector(p);
   }
+}
+
+void vpRobotPandaSim::getPosition(const vpRobot::vpControlFrameType frame, vpColVector &position)
+{
+  static_cast<const vpRobotPandaSim &>(*this).getPosition(frame, position);
+}
+
+void vpRobotPandaSim::getPosition(const vpRobot::vpControlFrameType frame, vpPoseVector &pose) const
+{
+  if (frame == vpRobot::END_EFFECTOR_FRAME || frame == vpRobot::REFERENCE_FRAME)
+    pose.buildFrom(get_fMe());
+  else if (frame == vpRobot::TOOL_FRAME)
+    pose.buildFrom(get_fMe() * m_impl->eMc);
+  else
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::getPosition(vpPoseVector): frame " +
+                                                           std::to_string(static_cast<int>(frame)) +
+                                                           " not supported (END_EFFECTOR_FRAME, TOOL_FRAME, REFERENCE_FRAME)");
+}
+
+void vpRobotPandaSim::getDisplacement(const vpRobot::vpControlFrameType frame, vpColVector &displacement)
+{
+  vpColVector q;
+  getPosition(vpRobot::JOINT_STATE, q);
+  const vpColVector &q0 = m_impl->qDisplacementRef;
+  if (frame == vpRobot::JOINT_STATE) {
+    displacement = q - q0;
+  } else if (frame == vpRobot::END_EFFECTOR_FRAME || frame == vpRobot::TOOL_FRAME) {
+    const vpHomogeneousMatrix eMc = frame == vpRobot::TOOL_FRAME ? m_impl->eMc : vpHomogeneousMatrix();
+    displacement = vpColVector(vpPoseVector((get_fMe(q0) * eMc).inverse() * get_fMe(q) * eMc));
+  } else {
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::getDisplacement: frame " +
+                                                           std::to_string(static_cast<int>(frame)) +
+                                                           " not supported (JOINT_STATE, END_EFFECTOR_FRAME, TOOL_FRAME)");
+  }
+  m_impl->qDisplacementRef = q;
 }
 
 vpHomogeneousMatrix vpRobotPandaSim::get_fMe() const
@@ -574,6 +736,9 @@ void vpRobotPandaSim::get_fMe(vpHomogeneousMatrix &fMe) const
   I.currentPoses(P);
   fillPose(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMe);
 }
+
+vpHomogeneousMatrix vpRobotPandaSim::get_fMe(const vpColVector &q) const { return m_impl->model.get_fMflange(q) * m_impl->flMe; }
+vpHomogeneousMatrix vpRobotPandaSim::get_fMc(const vpColVector &q) const { return get_fMe(q) * m_impl->eMc; }
 
 vpHomogeneousMatrix vpRobotPandaSim::get_fMflange() const
 {
@@ -593,6 +758,8 @@ void vpRobotPandaSim::getVelocity(const vpRobot::vpControlFrameType frame, vpCol
     velocity = vqd;
   else if (frame == vpRobot::END_EFFECTOR_FRAME)
     velocity = get_eJe() * vqd;
+  else if (frame == vpRobot::TOOL_FRAME)
+    velocity = vpVelocityTwistMatrix(m_impl->eMc.inverse()) * (get_eJe() * vqd);
   else if (frame == vpRobot::REFERENCE_FRAME)
     velocity = get_fJe() * vqd;
   else
@@ -603,16 +770,18 @@ vpMatrix vpRobotPandaSim::get_fJe() const
 {
   vpColVector q;
   getPosition(vpRobot::JOINT_STATE, q);
-  return get_fJe(q);
+  return m_impl->model.get_fJe(q, m_impl->flMe);
 }
 vpMatrix vpRobotPandaSim::get_eJe() const
 {
   vpColVector q;
   getPosition(vpRobot::JOINT_STATE, q);
-  return get_eJe(q);
+  return m_impl->model.get_eJe(q, m_impl->flMe);
 }
-vpMatrix vpRobotPandaSim::get_fJe(const vpColVector &q) const { return m_impl->model.get_fJe(q, m_impl->flMe); }
-vpMatrix vpRobotPandaSim::get_eJe(const vpColVector &q) const { return m_impl->model.get_eJe(q, m_impl->flMe); }
+void vpRobotPandaSim::get_eJe(vpMatrix &eJe_) { eJe_ = get_eJe(); }
+void vpRobotPandaSim::get_fJe(vpMatrix &fJe_) { fJe_ = get_fJe(); }
+void vpRobotPandaSim::get_eJe(const vpColVector &q, vpMatrix &eJe_) const { eJe_ = m_impl->model.get_eJe(q, m_impl->flMe); }
+void vpRobotPandaSim::get_fJe(const vpColVector &q, vpMatrix &fJe_) const { fJe_ = m_impl->model.get_fJe(q, m_impl->flMe); }
 
 vpColVector vpRobotPandaSim::getMotorTorques() const
 {
@@ -695,6 +864,15 @@ void vpRobotPandaSim::setTarget(const vpHomogeneousMatrix &fMt, double width, do
   I.targetH = height;
 }
 
+void vpRobotPandaSim::setTarget(const vpSimBoard &board)
+{
+  if (!board.isValid())
+    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setTarget: empty board (size 0)");
+  setTarget(board.get_fMt(), board.getWidth(), board.getHeight());
+}
+
+vpSimBoard vpRobotPandaSim::getTarget() const { return vpSimBoard(getTargetPose(), m_impl->targetW, m_impl->targetH); }
+
 bool vpRobotPandaSim::hasTarget() const { return static_cast<bool>(m_impl->targetObject); }
 
 vpHomogeneousMatrix vpRobotPandaSim::getTargetPose() const
@@ -718,19 +896,6 @@ vpPlane vpRobotPandaSim::getTargetPlaneInE() const
   const double nx = eMt[0][2], ny = eMt[1][2], nz = eMt[2][2];
   const double D = -(nx * eMt[0][3] + ny * eMt[1][3] + nz * eMt[2][3]);
   return vpPlane(nx, ny, nz, D);
-}
-
-vpHomogeneousMatrix vpRobotPandaSim::tiltedTargetPose(const vpTranslationVector &center, double tilt)
-{
-  if (!std::isfinite(tilt))
-    throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::tiltedTargetPose tilt is not finite");
-  // Vertical board facing the robot: x_T = -y_0, y_T = z_0, z_T = -x_0; then turned about y_0.
-  vpRotationMatrix R0;
-  R0[0][0] = 0;  R0[0][1] = 0; R0[0][2] = -1;
-  R0[1][0] = -1; R0[1][1] = 0; R0[1][2] = 0;
-  R0[2][0] = 0;  R0[2][1] = 1; R0[2][2] = 0;
-  const vpRotationMatrix Ry(vpThetaUVector(0, tilt, 0));
-  return vpHomogeneousMatrix(center, Ry * R0);
 }
 
 std::optional<double> vpRobotPandaSim::castRay(const vpColVector &fOrigin, const vpColVector &fDir, double length,

@@ -22,7 +22,7 @@ void vpSimKinematicEndEffector::setPosition(const vpHomogeneousMatrix &fMe)
   m_stepM.eye();
 }
 
-void vpSimKinematicEndEffector::set_flMe(const vpHomogeneousMatrix &flMe) { m_flMe = flMe; }
+void vpSimKinematicEndEffector::set_flMe(const vpHomogeneousMatrix &flMe) { m_eMfl = flMe.inverse(); }
 
 void vpSimKinematicEndEffector::setTarget(const vpHomogeneousMatrix &fMt, double width, double height)
 {
@@ -51,8 +51,25 @@ void vpSimKinematicEndEffector::setVelocity(const vpColVector &v)
 
 void vpSimKinematicEndEffector::step()
 {
-  m_fMe = m_fMe * m_stepM;
+  // fMe <- fMe exp(v dt), in place (a vpHomogeneousMatrix product allocates its result; this
+  // runs at every physics step of every sweep point).
+  double out[3][4];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) {
+      double x = (c == 3) ? m_fMe[r][3] : 0.0;
+      for (int k = 0; k < 3; ++k) x += m_fMe[r][k] * m_stepM[k][c];
+      out[r][c] = x;
+    }
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m_fMe[r][c] = out[r][c];
   m_time += m_dt;
+}
+
+void vpSimKinematicEndEffector::setTarget(const vpSimBoard &board)
+{
+  if (!board.isValid())
+    throw vpSimException(vpSimException::badParameter, "vpSimKinematicEndEffector::setTarget: empty board (size 0)");
+  setTarget(board.get_fMt(), board.getWidth(), board.getHeight());
 }
 
 std::optional<double> vpSimKinematicEndEffector::castSensorRay(const double *o, const double *u, double length) const
@@ -92,9 +109,10 @@ void vpSimKinematicEndEffector::fillSnapshot(vpSceneSnapshot &snap) const
     for (int c = 0; c < 3; ++c)
       fRe(r, c) = m_fMe[r][c];
   }
-  // The flange: fMfl = fMe flMe^-1.
-  const vpHomogeneousMatrix fMfl = m_fMe * m_flMe.inverse();
-  const Eigen::Vector3d fPfl(fMfl[0][3], fMfl[1][3], fMfl[2][3]);
+  // The flange's origin: fMe times the origin of F_fl in F_E (eMfl = flMe^-1).
+  Eigen::Vector3d fPfl = fPe;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) fPfl(r) += m_fMe[r][k] * m_eMfl[k][3];
   vpSimDetail::appendArrayBody(fPfl, fPe, fRe, snap.capsules);
   snap.fMe = m_fMe;
   if (m_hasTarget)

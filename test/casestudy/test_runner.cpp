@@ -491,64 +491,58 @@ TEST(CaseRunnerStop, InitialPoseSeesNothingThrowsAndWritesNothing)
   EXPECT_TRUE(fs::is_empty(dir)) << "no CSV, no snapshot";
 }
 
-/* The interaction matrix is singular when the three reduced points are collinear (eq. (21), l = 0).
-   Putting sensor 3 on ring 1's height (d = +5.5 cm) makes all three rays lie in the plane
-   z_E = 5.5 cm: their hit points are on the line where that plane meets the target, at every pose.
-   With noise-free readings (a = 0) the estimated hit points are exactly those, so l = 0 to rounding
-   and the law refuses to invert: status singular at t = 0, an empty but well-formed CSV.
-   (The model errors of the configuration alone cannot make l exactly 0 with a non-degenerate true
-   array: co-locating two estimated sensors gives l proportional to the noisy reading difference;
-   such a run commands huge rotations and ends target-lost, see
-   CoLocatedEstimatedSensorsLoseTheTarget.) */
+/* An array whose rays all lie in one plane has L_e of rank < 3 at every pose (eq. (21): the hit
+   points are collinear, l = 0): the servo library refuses to build it, and the runner refuses the
+   configuration before anything is written, naming the keys. Putting sensor 3 on ring 1's height
+   (d = +5.5 cm) does that to the true array (and to every estimated model of it); co-locating two
+   estimated sensors (ring 1, both at 270 deg) does it to the estimated model alone. */
+TEST(CaseRunnerStop, DegenerateArraysAreRefusedBeforeAnythingIsWritten)
+{
+  const TempDir dir("degenerate");
+  struct Bad {
+    std::vector<std::string> sets;
+    int caseId;
+    const char *key;
+  };
+  for (const Bad &b : {Bad{{"arrays.minimal.sensors.2.d=0.055"}, 1, "arrays.minimal.sensors"},
+                       Bad{{"arrays.minimal.sensors.2.d=0.055"}, 3, "arrays.minimal.sensors"},
+                       Bad{{"cases[id=1].model_errors.minimal.alpha_offset_deg=[20,-20,0]"}, 1, "model_errors.minimal"}}) {
+    SCOPED_TRACE(b.sets.front());
+    const vpCaseConfig cfg = paper(b.sets);
+    const fs::path csv = dir / "run.csv";
+    try {
+      runCase(cfg, spec(b.caseId, "minimal", vpCaseLaw::classical, csv));
+      ADD_FAILURE() << "a degenerate array was run";
+    } catch (const vpConfigError &ex) {
+      const std::string m = ex.what();
+      EXPECT_NE(m.find(b.key), std::string::npos) << m;
+      EXPECT_NE(m.find("rank"), std::string::npos) << m;
+    }
+    EXPECT_FALSE(fs::exists(csv));
+  }
+}
+
+/* The estimated interaction matrix singular at run time: measured readings of -r for sensors 1 and
+   2 (injected) put both estimated hit points on the axis of ring 1, (0, 0, d_1): two coincident
+   points, l = 0 (eq. (21)). The law refuses to invert: status singular at the first step, with an
+   empty but well-formed CSV. (The true interaction matrix singular at run time would need the true
+   hit points collinear, which no pose of the paper's arrays gives: vpProximityStability::evaluate's
+   TRUE_SINGULAR is tested in test_proximity_stability.) */
 TEST(CaseRunnerStop, SingularEstimatedInteractionMatrix)
 {
   const TempDir dir("singular-l");
-  const vpCaseConfig cfg = paper({"control.duration_s=1", "arrays.minimal.sensors.2.d=0.055", "sensors.noise_amplitude_m=0"});
+  const vpCaseConfig cfg = paper({"control.duration_s=1", "sensors.noise_amplitude_m=0"});
   const fs::path csv = dir / "run.csv";
-  const vpRunResult res = runCase(cfg, spec(1, "minimal", vpCaseLaw::newLaw, csv));
+  vpRunSpec s = spec(1, "minimal", vpCaseLaw::newLaw, csv);
+  const double r = cfg.array("minimal").sensors[0].r;
+  s.perturbReadings = [r](double, vpColVector &d) { d[0] = d[1] = -r; };
+  const vpRunResult res = runCase(cfg, s);
   EXPECT_EQ(res.status, vpRunStatus::Singular) << res.message;
-  EXPECT_NE(res.message.find("singular"), std::string::npos) << res.message;
   EXPECT_NE(res.message.find("control law"), std::string::npos) << res.message;
+  EXPECT_EQ(res.steps, 0);
   const Csv c = readCsv(csv.string());
   EXPECT_EQ(firstLine(csv.string()), contractHeader(3));
   expectCsvMatchesResult(c, res, cfg);
-}
-
-/* The true interaction matrix singular while the estimated one is not: the same degenerate true
-   array (all rays in the plane z_E = d), with case III's estimated extrinsics (alpha +-18 deg,
-   r and d scaled by 1.2), whose estimated points are not collinear. The true L has rank 2 at every
-   pose: one combination of the task errors cannot be controlled, the closed-loop matrix
-   L L^-^ (eq. (28)-(29)) is singular. The runner must stop with status singular. */
-TEST(CaseRunnerStop, SingularTrueInteractionMatrix)
-{
-  const TempDir dir("singular-true");
-  const vpCaseConfig cfg = paper({"control.duration_s=1", "arrays.minimal.sensors.2.d=0.055", "sensors.noise_amplitude_m=0"});
-  const fs::path csv = dir / "run.csv";
-  const vpRunResult res = runCase(cfg, spec(3, "minimal", vpCaseLaw::classical, csv));
-  EXPECT_EQ(res.status, vpRunStatus::Singular) << res.message;
-  EXPECT_NE(res.message.find("true interaction matrix"), std::string::npos) << res.message;
-  const Csv c = readCsv(csv.string());
-  expectCsvMatchesResult(c, res, cfg);
-}
-
-// Two estimated sensors at the same place (ring 1, both at 270 deg): l is proportional to the
-// difference of their noisy readings, not 0; the law commands rotations of hundreds of rad/s that
-// the robot saturates, and a ray leaves the board. What physically happens is target-lost.
-TEST(CaseRunnerStop, CoLocatedEstimatedSensorsLoseTheTarget)
-{
-  const TempDir dir("colocated");
-  const vpCaseConfig cfg = paper({"control.duration_s=3", "cases[id=1].model_errors.minimal.alpha_offset_deg=[20,-20,0]"});
-  const fs::path csv = dir / "run.csv";
-  const vpRunResult res = runCase(cfg, spec(1, "minimal", vpCaseLaw::classical, csv));
-  EXPECT_EQ(res.status, vpRunStatus::TargetLost) << res.message;
-  const Csv c = readCsv(csv.string());
-  expectCsvMatchesResult(c, res, cfg);
-  double wMax = 0.0;
-  for (std::size_t r = 0; r < c.rows.size(); ++r) wMax = std::max(wMax, std::fabs(c.at(r, "w_z")));
-  // A well-conditioned model commands at most ~lambda |e(0)| / r = 0.8 * 0.7 m / 0.07 m = 8 rad/s
-  // (the task error turned into a rotation over the smallest lever arm, the ring radius); with
-  // l of the order of the reading noise the command is far beyond.
-  EXPECT_GT(wMax, cfg.control.lambda * res.initialErrorTrue / cfg.array("minimal").sensors[0].r);
 }
 
 namespace
@@ -641,7 +635,7 @@ TEST(CaseRunnerStop, CapsuleBoardContactGeometry)
     c.p1 = {fb[0], fb[1], fb[2]};
     c.radius = r;
     snap.capsules.push_back(c);
-    return vpCapsuleTouchingBoard(snap, tMf, 0.8, 0.6);
+    return vpSimBoard::firstCapsuleTouching(snap, tMf, 0.8, 0.6);
   };
   EXPECT_EQ(capsuleInT({0.1, 0.1, 0.05}, {0.2, 0.1, 0.30}, 0.06), 0);    // end point 5 cm above, radius 6 cm
   EXPECT_EQ(capsuleInT({0.1, 0.1, 0.07}, {0.2, 0.1, 0.30}, 0.06), -1);   // 7 cm above: clear

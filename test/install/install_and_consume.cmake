@@ -25,3 +25,6 @@ message(STATUS "consumer output:\n${last_output}")
 if(NOT last_output MATCHES "consumer: ok")
   message(FATAL_ERROR "consumer did not report success")
 endif()
+# The installed example, built out of the tree: converges on case I (exit code 0).
+run("${WORK_DIR}/consumer-build/servo_on_robot" --csv "${WORK_DIR}/servo_on_robot.csv")
+message(STATUS "servo_on_robot output:\n${last_output}")

@@ -5,3 +5,10 @@ vpprox_add_gtest(test_sim_robot SOURCES test_robot.cpp LIBS sim)
 vpprox_add_gtest(test_sim_sensors SOURCES test_sensors.cpp LIBS sim)
 vpprox_add_gtest(test_sim_linalg SOURCES test_sim_linalg.cpp LIBS Eigen3::Eigen)
 target_include_directories(test_sim_linalg PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)  # internal header
+vpprox_add_gtest(test_sim_robot_vprobot SOURCES testRobotPandaSimVpRobot.cpp LIBS sim)
+vpprox_add_gtest(test_sim_paper_scene SOURCES testPandaPaperScene.cpp LIBS sim yaml-cpp)
+# The example apps/examples/servo_on_robot.cpp on case I: exit code 0 = the mean |e| of the last
+# second is below 5 mm (it prints it).
+add_test(NAME example_servo_on_robot
+  COMMAND servo_on_robot --csv ${CMAKE_CURRENT_BINARY_DIR}/servo_on_robot.csv --duration 10)
+set_tests_properties(example_servo_on_robot PROPERTIES TIMEOUT 300)

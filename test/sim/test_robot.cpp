@@ -57,6 +57,7 @@ TrackingResult trackingError(vpSimSolver solver, int iterations, double seconds)
   p.solver = solver;
   p.solverIterations = iterations;
   vpRobotPandaSim robot(panda(), p);
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   const vpColVector q0 = vpPandaModel::getQNeutral();
   robot.setPosition(q0);
   const double amp[7] = {0.4, 0.3, 0.4, 0.3, 0.6, 0.5, 0.8};  // rad/s, under qdot_max
@@ -106,6 +107,7 @@ StepTrackingResult stepTrackingError(vpSimSolver solver, double ampFraction, int
   vpRobotPandaSimParams p;
   p.solver = solver;
   vpRobotPandaSim robot(panda(), p);
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.setPosition(vpPandaModel::getQNeutral());
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -160,6 +162,7 @@ vpColVector measuredTwistE(const vpHomogeneousMatrix &M0, const vpHomogeneousMat
 TEST(RobotPandaSim, ModelKinematicsMatchBulletLinkPoses)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   std::mt19937 rng(11);
   double worst = 0.0;
   for (int k = 0; k < 200; ++k) {
@@ -255,6 +258,7 @@ TEST(RobotPandaSim, VelocityTrackingErrorMLCP)
 TEST(RobotPandaSim, JointPositionLimitIsEnforced)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   vpColVector q = vpPandaModel::getQNeutral();
   q[3] = panda().data().qMax[3] - 0.05;  // joint 4 near its upper limit (-0.0698)
   robot.setPosition(q);
@@ -307,6 +311,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
   // Aggressive commands (steps to qdot_max) with the real limits: |tau| <= tau_max always.
   {
     vpRobotPandaSim robot(panda());
+    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     vpColVector qd(7);
     double ratio = 0.0;
     for (int k = 0; k < 600; ++k) {
@@ -331,6 +336,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
     d.tauMax[1] = 5.0;
     const vpPandaModel weak(d);
     vpRobotPandaSim robot(weak);
+    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     // arm stretched forward: joint 2 carries the whole arm's weight (~40 Nm)
     const vpColVector q0(std::vector<double>{0.0, 1.0, 0.0, -0.5, 0.0, 1.5, 0.0});
     robot.setPosition(q0);
@@ -351,6 +357,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
 TEST(RobotPandaSim, CommandFramesAreConsistent)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(sampleFlMe());
   const double dt = robot.getParams().dt;
   const unsigned n = 20;
@@ -412,6 +419,7 @@ TEST(RobotPandaSim, CommandFramesAreConsistent)
 TEST(RobotPandaSim, SaturationScalesTheWholeCommand)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(sampleFlMe());
   // Cartesian: |v| = 3 m/s -> scaled by 1.7 / 3, direction kept (rotation scaled too).
   const vpColVector v = sixVec(3.0, 0.0, 0.0, 0.0, 0.0, 1.0);
@@ -456,6 +464,7 @@ TEST(RobotPandaSim, SaturationScalesTheWholeCommand)
 TEST(RobotPandaSim, SingularityUsesDampedLeastSquares)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   // Regular configuration: the pseudo-inverse solves J qdot = v exactly.
   robot.setVelocity(vpRobot::REFERENCE_FRAME, sixVec(0.05, 0.0, 0.0, 0.0, 0.0, 0.0));
   robot.step();
@@ -482,6 +491,7 @@ TEST(RobotPandaSim, DeterministicAndBadInputRefused)
 {
   auto run = [] {
     vpRobotPandaSim robot(panda());
+    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     robot.set_flMe(sampleFlMe());
     robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, sixVec(0.05, -0.03, 0.02, 0.1, 0.05, -0.15));
     robot.step(500);
@@ -493,11 +503,12 @@ TEST(RobotPandaSim, DeterministicAndBadInputRefused)
   for (unsigned i = 0; i < 7; ++i)
     EXPECT_EQ(a[i], b[i]);
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   EXPECT_NEAR(robot.getTime(), 0.0, 0.0);
   robot.step(7);
   EXPECT_NEAR(robot.getTime(), 0.007, 1e-15);
   EXPECT_THROW(robot.setVelocity(vpRobot::JOINT_STATE, vpColVector(6)), vpSimException);
-  EXPECT_THROW(robot.setVelocity(vpRobot::CAMERA_FRAME, vpColVector(6)), vpSimException);
+  EXPECT_THROW(robot.setVelocity(vpRobot::MIXT_FRAME, vpColVector(6)), vpSimException);
   vpColVector bad(6, 0.0);
   bad[2] = std::nan("");
   EXPECT_THROW(robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, bad), vpSimException);
@@ -511,12 +522,14 @@ TEST(RobotPandaSim, DeterministicAndBadInputRefused)
 TEST(RobotPandaSim, TargetPlaneFollowsThePose)
 {
   vpRobotPandaSim robot(panda());
-  const vpHomogeneousMatrix fMt = vpRobotPandaSim::tiltedTargetPose(vpTranslationVector(0.8, 0.0, 0.4), vpMath::rad(30));
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
+  // 60 deg from the horizontal (vpSimBoard's convention): n = (-sin 60, 0, cos 60).
+  const vpHomogeneousMatrix fMt = vpSimBoard::tiltedPose(vpTranslationVector(0.8, 0.0, 0.4), vpMath::rad(60));
   robot.setTarget(fMt, 1.0, 1.0);
   const vpPlane P = robot.getTargetPlane();
-  EXPECT_NEAR(P.getA(), -std::cos(vpMath::rad(30)), 1e-15);
+  EXPECT_NEAR(P.getA(), -std::sin(vpMath::rad(60)), 1e-15);
   EXPECT_NEAR(P.getB(), 0.0, 1e-15);
-  EXPECT_NEAR(P.getC(), std::sin(vpMath::rad(30)), 1e-15);
+  EXPECT_NEAR(P.getC(), std::cos(vpMath::rad(60)), 1e-15);
   EXPECT_NEAR(P.getA() * 0.8 + P.getC() * 0.4 + P.getD(), 0.0, 1e-15);  // the centre is on the plane
   EXPECT_GT(P.getD(), 0.0);  // the base origin is on the side the normal points to
   // plane in F_E: same plane, other frame
@@ -543,6 +556,7 @@ TEST(RobotPandaSim, LimitConstraintHoldsASaggingJoint)
     vpRobotPandaSimParams p;
     p.solver = solver;
     vpRobotPandaSim robot(weak, p);
+    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     const vpColVector q0(std::vector<double>{0.0, 1.5, 0.0, -0.5, 0.0, 1.5, 0.0});
     robot.setPosition(q0);
     double qMax2 = -10.0;
@@ -593,6 +607,7 @@ TEST(RobotPandaSim, ArmBoardContactIsOptional)
     p.robotTargetContact = contact;
     p.solver = st.solver;
     vpRobotPandaSim robot(panda(), p);
+    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     // Horizontal 0.3 m x 0.3 m board 5 cm below the flange (neutral pose: the flange points down),
     // facing up; only the hand end of the arm (links 6 and 7) is above it.
     const vpHomogeneousMatrix fMfl = robot.get_fMflange();
@@ -641,6 +656,7 @@ TEST(RobotPandaSim, CartesianConversionMatchesTheDlsFormula)
   p.singularValueThreshold = 0.12;
   p.maxDamping = 0.08;
   vpRobotPandaSim robot(panda(), p);
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int damped = 0, undamped = 0;

@@ -72,6 +72,7 @@ RayAccuracy rayAccuracy(vpSimTargetShape shape, int poses, unsigned seed)
   vpRobotPandaSimParams rp;
   rp.targetShape = shape;
   vpRobotPandaSim robot(panda(), rp);
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   const vpProximityArray array = vpProximityArray::paperRedundant();
   vpSimProximitySensorsParams sp;
@@ -138,6 +139,7 @@ TEST(SimProximitySensors, NoiseFreeReadingsEqualAnalyticRayPlaneIntersection)
 TEST(SimProximitySensors, NoHitAndOutOfRangeAreDistinct)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   const vpProximityArray array = vpProximityArray::paperMinimal();
   vpSimProximitySensorsParams sp;
@@ -190,6 +192,7 @@ TEST(SimProximitySensors, NoHitAndOutOfRangeAreDistinct)
 TEST(SimProximitySensors, RaysNeverSeeTheRobot)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   const vpColVector q = vpPandaModel::getQNeutral();
   robot.setPosition(q);
   // A ray through the centre of link 4's capsule, perpendicular to its axis, toward a board behind.
@@ -231,6 +234,7 @@ TEST(SimProximitySensors, RaysNeverSeeTheRobot)
 TEST(SimProximitySensors, SensorRayAgainstTheTargetAloneIsTheWorldRayTest)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.setPosition(vpPandaModel::getQNeutral());
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -263,6 +267,7 @@ TEST(SimProximitySensors, SensorRayAgainstTheTargetAloneIsTheWorldRayTest)
 TEST(SimProximitySensors, NoiseIsUniformWithinAmplitudeAndSeeded)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   robot.setTarget(robot.get_fMe() * frameWithZ(vec3(0, 1, 0), vec3(0, -0.4, 0)), 2.0, 2.0);
   const vpProximityArray array = vpProximityArray::paperRedundant();
@@ -271,6 +276,7 @@ TEST(SimProximitySensors, NoiseIsUniformWithinAmplitudeAndSeeded)
   sp.seed = 77;
   auto run = [&](unsigned seed, int n) {
     vpRobotPandaSim r(panda());
+    r.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     r.set_flMe(kFlMe);
     r.setTarget(robot.getTargetPose(), 2.0, 2.0);
     vpSimProximitySensorsParams p = sp;
@@ -312,6 +318,7 @@ TEST(SimProximitySensors, NoiseIsUniformWithinAmplitudeAndSeeded)
 TEST(SimProximitySensors, SamplingPeriodAndLatency)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   robot.setTarget(robot.get_fMe() * frameWithZ(vec3(0.1, 1, 0).normalize(), vec3(0, -0.4, 0)), 2.0, 2.0);
   robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, vpColVector(std::vector<double>{0.02, 0.05, 0.0, 0.0, 0.0, 0.1}));
@@ -354,6 +361,7 @@ TEST(SimProximitySensors, SamplingPeriodAndLatency)
 TEST(SimProximitySensors, ReadingsFollowTheServoLibraryInteractionMatrix)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   const vpColVector eN_T = vec3(0.15, 1.0, -0.1).normalize();
   robot.setTarget(robot.get_fMe() * frameWithZ(eN_T, vec3(0.02, -0.35, 0.01)), 2.0, 2.0);
@@ -411,6 +419,7 @@ TEST(SimProximitySensors, ReadingsFollowTheServoLibraryInteractionMatrix)
 TEST(SimProximitySensors, SnapshotDescribesTheScene)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   const vpHomogeneousMatrix fMt = robot.get_fMe() * frameWithZ(vec3(0, 1, 0), vec3(0, -0.4, 0));
   robot.setTarget(fMt, 1.0, 0.5);
@@ -451,6 +460,7 @@ TEST(SimProximitySensors, SnapshotDescribesTheScene)
 TEST(SimProximitySensors, ReadingsFollowTheInteractionMatrixKinematically)
 {
   vpRobotPandaSim robot(panda());
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   const vpProximityArray array = vpProximityArray::paperRedundant();
   vpSimProximitySensorsParams sp;

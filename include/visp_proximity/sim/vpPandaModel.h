@@ -15,6 +15,15 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
 
+/*! The data directory the visp_proximity::sim target passes to its users' compilation (installed
+    package: <prefix>/share/visp_proximity/data; build tree: the source data/). Empty when compiled
+    without that target: vpPandaModel::defaultModelFile() then searches its built-in places. */
+#ifdef VISP_PROXIMITY_PACKAGE_DATA_DIR
+#define VPPROX_PACKAGE_DATA_DIR_HINT VISP_PROXIMITY_PACKAGE_DATA_DIR
+#else
+#define VPPROX_PACKAGE_DATA_DIR_HINT ""
+#endif
+
 /*! One row of the modified (Craig) DH table: link transform Rx(alpha) Tx(a) Rz(q) Tz(d). */
 struct vpPandaDH {
   double a{0.0};      //!< m
@@ -73,7 +82,7 @@ struct vpPandaPoses {
   frame, and both vectors are expressed either in F_0 (fJ) or in the frame itself (eJe).
 
   \code
-  vpPandaModel panda = vpPandaModel::load(std::string(VPPROX_DATA_DIR) + "/panda.yaml");
+  const vpPandaModel panda = vpPandaModel::loadDefault();   // the package's data/panda.yaml
   vpColVector q = panda.getQNeutral();
   vpHomogeneousMatrix fMfl = panda.get_fMflange(q);
   vpMatrix fJfl = panda.get_fJflange(q);   // 6x7
@@ -92,6 +101,18 @@ public:
   /*! Loads a YAML file (format of data/panda.yaml). \throw vpSimException::badModelFile naming
       the file and the key on a missing file, key or bad value. */
   static vpPandaModel load(const std::string &yamlFile);
+
+  /*! The package's own model: load(defaultModelFile(packageDataDir)). \p packageDataDir defaults
+      to the data directory that the visp_proximity::sim target gives its users (no macro to
+      write): the installed <prefix>/share/visp_proximity/data for a find_package(visp_proximity)
+      user, the source tree's data/ for a target of this project's build tree.
+      \throw vpSimException::badModelFile when no panda.yaml is found (naming every place tried). */
+  static vpPandaModel loadDefault(const std::string &packageDataDir = VPPROX_PACKAGE_DATA_DIR_HINT);
+  /*! Where loadDefault() reads panda.yaml, the first existing of: $VISP_PROXIMITY_DATA_DIR/panda.yaml
+      (environment, when set), \p packageDataDir/panda.yaml (when not empty), the data directory
+      of the configured install prefix, the source tree's data/ this library was built from.
+      \throw vpSimException::badModelFile when none exists. */
+  static std::string defaultModelFile(const std::string &packageDataDir = VPPROX_PACKAGE_DATA_DIR_HINT);
 
   const vpPandaModelData &data() const { return m_data; }
   vpColVector getQMin() const;      //!< rad, 7
@@ -117,6 +138,15 @@ public:
   vpMatrix get_fJe(const vpColVector &q, const vpHomogeneousMatrix &flMe) const;
   /*! Same twist expressed in F_E: eJe = [eR0 0; 0 eR0] fJe. */
   vpMatrix get_eJe(const vpColVector &q, const vpHomogeneousMatrix &flMe) const;
+
+  /*! Inverse kinematics of F_E (rigidly attached to the flange by \p flMe) to the pose
+      \p fMe_target (F_0), from \p seed (7, rad): at most 500 iterations of damped least squares
+      dq = fJe^T (fJe fJe^T + 1e-6 I)^-1 err, err = (position error of the origin of F_E, theta u of
+      fRe* fRe^T) in F_0, each iterate clamped to the joint limits. \return true when |err| < 1e-10
+      (m, rad, as one 6-vector) is reached with \p q within the limits; \p q holds the last iterate
+      either way. \throw vpSimException as checkJoints on a bad seed. */
+  bool inverseKinematics(const vpHomogeneousMatrix &flMe, const vpHomogeneousMatrix &fMe_target, const vpColVector &seed,
+                         vpColVector &q) const;
 
   /*! Allocation-free kernel: all poses for \p q (7 doubles). */
   void computePoses(const double *q, vpPandaPoses &poses) const;

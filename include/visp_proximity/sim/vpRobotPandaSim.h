@@ -1,7 +1,8 @@
 /*!
   \file vpRobotPandaSim.h
-  \brief Bullet-backed simulated Franka Panda with a planar target, modelled on FrankaSim's
-  vpRobotFrankaSim (velocity control through ViSP types). Bullet stays inside src/sim.
+  \brief Bullet-backed simulated Franka Panda with a planar target: a vpRobot with the frames,
+  states and calls of ViSP's vpRobotFranka (and FrankaSim's vpRobotFrankaSim), so that servo code
+  written against vpRobot runs on it unchanged. Bullet stays inside src/sim.
 */
 #pragma once
 
@@ -13,11 +14,12 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpPlane.h>
-#include <visp3/core/vpTranslationVector.h>
+#include <visp3/core/vpPoseVector.h>
 #include <visp3/robot/vpRobot.h>
 
 #include <visp_proximity/sim/vpPandaModel.h>
 #include <visp_proximity/sim/vpSceneSnapshot.h>
+#include <visp_proximity/sim/vpSimBoard.h>
 #include <visp_proximity/sim/vpSimSensorPlatform.h>
 
 /*! Constraint solver of the physics step (the 7 joint motors, the 7 joint-limit constraints and,
@@ -76,15 +78,59 @@ struct vpRobotPandaSimParams {
 /*!
   \class vpRobotPandaSim
   \brief Simulated Panda: dynamics in Bullet (btMultiBody, double precision), 1 kHz joint
-  velocity tracking by joint motors, a planar target, and ray casting for the sensors.
+  velocity tracking by joint motors, a planar target, and ray casting for the sensors. A vpRobot:
+  the calls of ViSP's vpRobotFranka work on it with the constructor changed.
 
-  Frames: F_0 robot base, F_fl flange, F_E the proximity array's frame (fixed flMe, set_flMe()),
-  F_T the target board (its plane is z = 0 of F_T, its normal +z of F_T must face the robot).
+  \code
+  const vpPandaModel panda = vpPandaModel::loadDefault();
+  vpRobotPandaSim sim(panda);
+  vpRobot &robot = sim;                               // servo code sees a ViSP robot
+  sim.setSamplingTime(0.01);                          // each setVelocity() = 10 physics steps of 1 ms
+  robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
+  vpMatrix eJe;
+  robot.get_eJe(eJe);                                 // 6x7, twist of F_E in F_E
+  vpColVector v(6, 0.0);
+  v[2] = 0.02;
+  robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);  // simulated time: +0.01 s
+  vpPoseVector fPe;
+  sim.getPosition(vpRobot::END_EFFECTOR_FRAME, fPe);
+  \endcode
+
+  Frames (ViSP's names): F_0 (REFERENCE_FRAME) the robot base; F_fl the flange; F_E
+  (END_EFFECTOR_FRAME) the end effector, fixed on the flange by flMe (set_flMe(); identity by
+  default, so that F_E is the flange, as vpRobotFranka's end-effector frame); F_C (CAMERA_FRAME =
+  TOOL_FRAME) a tool frame fixed on F_E by eMc (set_eMc(), identity by default), as vpRobotFranka.
+  The case study mounts the proximity array as F_E (flMe); a program meant for vpRobotFranka too
+  mounts it as the tool (set_eMc) and commands TOOL_FRAME. F_T is the target board (plane z = 0
+  of F_T, +z_T facing the robot).
+
+  Robot states (vpRobot::setRobotState), as vpRobotFranka: the robot starts in STATE_STOP.
+  - STATE_VELOCITY_CONTROL: setVelocity() is accepted. Entering it from another state zeroes the command.
+  - STATE_STOP, STATE_POSITION_CONTROL: the command is zero joint velocity (the motors bring the
+    arm to rest within their torque limits); setVelocity() throws vpRobotException::wrongStateError
+    ("use setRobotState(vpRobot::STATE_VELOCITY_CONTROL) first"), as vpRobotFranka does: a velocity
+    sent to a robot that is not in velocity control is a programming error, not a no-op.
+  - STATE_ACCELERATION_CONTROL, STATE_FORCE_TORQUE_CONTROL: not simulated, refused with
+    vpRobotException::wrongStateError (the state is unchanged).
+  setPosition(frame, q) (vpRobot's) puts the robot in STATE_POSITION_CONTROL, as vpRobotFranka.
+
+  Simulated time. Nothing advances with the wall clock: the time is the number of physics steps
+  done times dt (getTime()), and physics steps are done only by explicit calls:
+  - step() / step(n): one / n physics steps with the held command (any state);
+  - setVelocity(): with a sampling time T > 0 (setSamplingTime(T), T a multiple of dt), the
+    command is stored and then held for one control period: T / dt physics steps are done before
+    setVelocity() returns (as ViSP's own simulators, vpSimulatorCamera, move by one sampling time
+    per setVelocity()). With T = 0 (the default), setVelocity() only stores the command, and the
+    caller steps (the case study does, to update its sensors after every physics step).
+  A loop written for a real robot then runs here without a wait: each setVelocity() is one control
+  period of simulated time. Sensors with a latency or a sampling period shorter than T need an
+  update after every physics step: drive those with T = 0 and step().
 
   Low-level control (one physics step, step()):
   1. the stored command is turned into joint velocities qdot*: JOINT_STATE directly; for
-     END_EFFECTOR_FRAME / REFERENCE_FRAME the twist of F_E is mapped to F_0 and solved with the
-     current fJe(q): qdot* = fJe^T (fJe fJe^T + lambda^2 I)^-1 v (lambda = 0, i.e. the
+     END_EFFECTOR_FRAME / TOOL_FRAME / REFERENCE_FRAME the twist (a TOOL_FRAME twist is first
+     expressed as the twist of F_E in F_E, eVc v_c, once per command) is mapped to F_0 and solved
+     with the current fJe(q): qdot* = fJe^T (fJe fJe^T + lambda^2 I)^-1 v (lambda = 0, i.e. the
      pseudo-inverse, unless sigma_min(fJe) < singularValueThreshold, see vpRobotPandaSimParams);
      the twist is re-solved at every physics step, so it is held constant in its frame;
   2. qdot* is scaled as a whole so that |qdot*_i| <= qdot_max_i;
@@ -109,17 +155,22 @@ struct vpRobotPandaSimParams {
 
   Arm-board contact is off by default (vpRobotPandaSimParams::robotTargetContact).
 
-  Cartesian commands are first saturated by scaling the whole twist so that |v| <= 1.7 m/s and
-  |omega| <= 2.5 rad/s (the model's v_max, w_max); getCommandScale() reports the factor.
+  Cartesian commands are first saturated by scaling the whole twist (in the frame it is given in)
+  so that |v| <= min(1.7 m/s, getMaxTranslationVelocity()) and |omega| <= min(2.5 rad/s,
+  getMaxRotationVelocity()) (the model's v_max, w_max; vpRobot's limits start at these values and
+  setMaxTranslationVelocity() / setMaxRotationVelocity() can lower them); getCommandScale()
+  reports the factor. Joint commands are scaled to qdot_max (step 2).
 
-  Not thread-safe. All methods throw vpSimException on bad input (size, non-finite values, joints
-  out of limits) naming the quantity.
+  Not thread-safe. Methods throw vpSimException on bad input (size, non-finite values, joints out
+  of limits, unsupported frame) naming the quantity, and vpRobotException::wrongStateError on a
+  call the robot state does not allow.
 */
-class vpRobotPandaSim : public vpSimSensorPlatform
+class vpRobotPandaSim : public vpRobot, public vpSimSensorPlatform
 {
 public:
   /*! \throw vpSimException::badParameter on a bad parameter. The robot starts at
-      vpPandaModel::getQNeutral() at rest, with flMe = identity and no target. */
+      vpPandaModel::getQNeutral() at rest, in STATE_STOP, with flMe = eMc = identity, no target,
+      sampling time 0. */
   explicit vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSimParams &params = vpRobotPandaSimParams());
   ~vpRobotPandaSim() override;
   vpRobotPandaSim(const vpRobotPandaSim &) = delete;
@@ -128,23 +179,56 @@ public:
   const vpPandaModel &getModel() const;
   const vpRobotPandaSimParams &getParams() const;
 
+  // ---- vpRobot ----
+  /*! vpRobot::init(): 7 dof, STATE_STOP (zero joint velocity command). The pose, mount, tool,
+      target and time are kept. */
+  void init() override;
+  /*! See the class description (states). \throw vpRobotException::wrongStateError for
+      STATE_ACCELERATION_CONTROL and STATE_FORCE_TORQUE_CONTROL. */
+  vpRobot::vpRobotStateType setRobotState(const vpRobot::vpRobotStateType newState) override;
+  /*! Control period T (s) of setVelocity(): T >= 0, a multiple of the physics step dt (to 1e-9 of
+      dt). Each setVelocity() then does T / dt physics steps (class description, simulated time);
+      0 = setVelocity() does no step. \throw vpSimException::badParameter. */
+  void setSamplingTime(const double &delta_t);
+  double getSamplingTime() const;  //!< s
+
   // ---- configuration ----
   /*! Teleports the arm to \p q (7, rad, within the limits) with zero velocity; the command is
-      reset to zero joint velocity. \throw vpSimException when q is out of the limits. */
+      reset to zero joint velocity, the robot state is unchanged (the call the case study uses to
+      place the arm). \throw vpSimException when q is out of the limits. */
   void setPosition(const vpColVector &q);
-  /*! Fixed pose of F_E (the array) in the flange frame. */
+  /*! vpRobot's setPosition: the simulated counterpart of vpRobotFranka's blocking move, done at
+      once (no simulated time passes): the robot enters STATE_POSITION_CONTROL and is placed at
+      rest at
+      - JOINT_STATE: \p position = q (7, rad, within the limits);
+      - END_EFFECTOR_FRAME / REFERENCE_FRAME: \p position = the pose of F_E in F_0 as a
+        vpPoseVector (t, theta u), 6; TOOL_FRAME: the pose of F_C. The joints are found by
+        vpPandaModel::inverseKinematics from the current q.
+      \throw vpSimException::badParameter (other frames, q out of limits), badDimension, badState
+      (a pose that the inverse kinematics does not reach within the joint limits). */
+  void setPosition(const vpRobot::vpControlFrameType frame, const vpColVector &position) override;
+  /*! Fixed pose of F_E in the flange frame (the end effector's mount). */
   void set_flMe(const vpHomogeneousMatrix &flMe);
   const vpHomogeneousMatrix &get_flMe() const;
+  /*! Fixed pose of the tool / camera frame F_C in F_E (vpRobotFranka::set_eMc). Applies to
+      commands given after the call. \throw vpSimException::badParameter when not a rigid transform. */
+  void set_eMc(const vpHomogeneousMatrix &eMc);
+  vpHomogeneousMatrix get_eMc() const;
+  vpColVector getJointMin() const;  //!< rad, 7 (vpRobotFranka::getJointMin)
+  vpColVector getJointMax() const;  //!< rad, 7
 
   // ---- command ----
-  /*! Velocity command, held until the next call:
+  /*! Velocity command (vpRobot's), held until the next call; only in STATE_VELOCITY_CONTROL:
       - vpRobot::JOINT_STATE: 7 joint velocities (rad/s);
       - vpRobot::END_EFFECTOR_FRAME: twist (v, omega) of F_E expressed in F_E (m/s, rad/s);
+      - vpRobot::CAMERA_FRAME / TOOL_FRAME: twist of F_C expressed in F_C;
       - vpRobot::REFERENCE_FRAME: twist of F_E (velocity of its origin, angular velocity)
         expressed in F_0.
-      Saturation scales the whole command (see the class description).
-      \throw vpSimException::badDimension / badParameter (other frames are refused). */
-  void setVelocity(const vpRobot::vpControlFrameType frame, const vpColVector &vel);
+      Saturation scales the whole command (see the class description). With a sampling time
+      (setSamplingTime), the command is then held for that time (physics steps) before returning.
+      \throw vpRobotException::wrongStateError outside STATE_VELOCITY_CONTROL;
+      vpSimException::badDimension / badParameter (MIXT_FRAME is refused). */
+  void setVelocity(const vpRobot::vpControlFrameType frame, const vpColVector &vel) override;
   /*! Factor (0, 1] applied to the last command by the saturation (Cartesian and joint). */
   double getCommandScale() const;
   /*! Joint velocity targets sent to the motors at the last step (after saturation and blocking). */
@@ -157,21 +241,38 @@ public:
   unsigned long long getStepCount() const;
 
   // ---- state ----
+  using vpRobot::getPosition;  // vpColVector getPosition(frame)
   /*! JOINT_STATE: q (7, rad). END_EFFECTOR_FRAME or REFERENCE_FRAME: pose of F_E in F_0 as a
-      vpPoseVector (t, theta u), 6. */
+      vpPoseVector (t, theta u), 6; TOOL_FRAME / CAMERA_FRAME: pose of F_C in F_0. */
   void getPosition(const vpRobot::vpControlFrameType frame, vpColVector &position) const;
+  void getPosition(const vpRobot::vpControlFrameType frame, vpColVector &position) override;  //!< same (vpRobot's)
+  /*! END_EFFECTOR_FRAME / REFERENCE_FRAME: pose of F_E in F_0; TOOL_FRAME / CAMERA_FRAME: pose of
+      F_C in F_0 (vpRobotFranka's). \throw vpSimException::badParameter for JOINT_STATE. */
+  void getPosition(const vpRobot::vpControlFrameType frame, vpPoseVector &pose) const;
+  /*! Displacement since the previous call (or since construction / the last setPosition):
+      JOINT_STATE: q - q_prev (7, rad); END_EFFECTOR_FRAME: the pose of F_E now in F_E then, as
+      (t, theta u) (6); TOOL_FRAME / CAMERA_FRAME: same for F_C. \throw vpSimException::badParameter
+      for the other frames. */
+  void getDisplacement(const vpRobot::vpControlFrameType frame, vpColVector &displacement) override;
   vpHomogeneousMatrix get_fMe() const;       //!< pose of F_E in F_0 (from the model's FK at the current q)
   /*! Same, written into \p fMe: no allocation (for the 100 Hz loop; a vpHomogeneousMatrix
       allocates when constructed). */
   void get_fMe(vpHomogeneousMatrix &fMe) const override;
+  vpHomogeneousMatrix get_fMe(const vpColVector &q) const;  //!< pose of F_E in F_0 at \p q (vpRobotFranka's)
+  vpHomogeneousMatrix get_fMc(const vpColVector &q) const;  //!< pose of F_C in F_0 at \p q
   vpHomogeneousMatrix get_fMflange() const;  //!< pose of the flange in F_0
   /*! JOINT_STATE: measured qdot (7); END_EFFECTOR_FRAME: eJe qdot (twist of F_E in F_E);
-      REFERENCE_FRAME: fJe qdot (twist of F_E in F_0). */
+      TOOL_FRAME / CAMERA_FRAME: twist of F_C in F_C; REFERENCE_FRAME: fJe qdot (twist of F_E in F_0). */
   void getVelocity(const vpRobot::vpControlFrameType frame, vpColVector &velocity) const;
+  /*! vpRobot's: 6x7 Jacobian of F_E in F_E at the current q (twist of F_E in F_E = eJe qdot). */
+  void get_eJe(vpMatrix &eJe_) override;
+  /*! vpRobot's: 6x7 Jacobian of F_E in F_0 at the current q (velocity of the origin of F_E and
+      angular velocity, in F_0). */
+  void get_fJe(vpMatrix &fJe_) override;
+  void get_eJe(const vpColVector &q, vpMatrix &eJe_) const;  //!< same at \p q (vpRobotFranka's)
+  void get_fJe(const vpColVector &q, vpMatrix &fJe_) const;  //!< same at \p q (vpRobotFranka's)
   vpMatrix get_fJe() const;                      //!< 6x7 Jacobian of F_E in F_0 at the current q
   vpMatrix get_eJe() const;                      //!< 6x7 Jacobian of F_E in F_E at the current q
-  vpMatrix get_fJe(const vpColVector &q) const;  //!< same at \p q
-  vpMatrix get_eJe(const vpColVector &q) const;  //!< same at \p q
   /*! Joint torques applied by the motors during the last step (Nm): motor impulse / dt. The joint
       limit constraints' reaction (a mechanical stop) is not included. */
   vpColVector getMotorTorques() const;
@@ -193,21 +294,21 @@ public:
   // ---- scene ----
   /*! Places a rectangular board of \p width (along x of F_T) by \p height (along y of F_T),
       centred at the origin of F_T, in the plane z = 0 of F_T; +z of F_T is the face the sensors
-      see (it should face the robot). Replaces any previous target.
-      \throw vpSimException::badParameter when a size is not finite and > 0. */
+      see (it should face the robot; vpSimBoard::tiltedPose gives the paper's). Replaces any
+      previous target. \throw vpSimException::badParameter when a size is not finite and > 0. */
   void setTarget(const vpHomogeneousMatrix &fMt, double width, double height);
+  /*! Same with the board's geometry. \throw vpSimException::badParameter on an empty board. */
+  void setTarget(const vpSimBoard &board);
   bool hasTarget() const override;
   vpHomogeneousMatrix getTargetPose() const;  //!< fMt. \throw vpSimException::badState without target
+  /*! The target's geometry (for vpSimBoard::firstCapsuleTouching). \throw badState without target. */
+  vpSimBoard getTarget() const;
   /*! Target plane in F_0, ViSP/servo-library convention (A, B, C) = +z of F_T, D such that
       n . x + D = 0. \throw badState without target. */
   vpPlane getTargetPlane() const;
   /*! Target plane in F_E, same convention (the normal points toward the sensors when the robot
       is on the +z side of the board). \throw badState without target. */
   vpPlane getTargetPlaneInE() const;
-  /*! The paper's target pose (section IV): a board facing the robot (normal -x of F_0) at \p center
-      (F_0, m), tilted by \p tilt (rad) about the base's lateral axis y_0, leaning back for tilt > 0:
-      n = (-cos tilt, 0, sin tilt). */
-  static vpHomogeneousMatrix tiltedTargetPose(const vpTranslationVector &center, double tilt);
 
   /*! Closest hit of the ray fOrigin + s fDir, s in [0, length], against the scene objects that
       sensor rays can see (the target only; the arm is filtered out both ways). \p fDir unit (F_0).
@@ -228,6 +329,9 @@ public:
   void fillSnapshot(vpSceneSnapshot &snap) const;
 
 private:
+  void stopCommand();
+  void checkVelocityState() const;
+
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };

@@ -9,6 +9,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 #include <visp_proximity/sim/vpSceneSnapshot.h>
+#include <visp_proximity/sim/vpSimBoard.h>
 #include <visp_proximity/sim/vpSimSensorPlatform.h>
 
 /*!
@@ -37,6 +38,8 @@ public:
   /*! The board, as vpRobotPandaSim::setTarget. \throw vpSimException::badParameter on a size not
       finite and > 0. */
   void setTarget(const vpHomogeneousMatrix &fMt, double width, double height);
+  /*! Same with the board's geometry. \throw vpSimException::badParameter on an empty board. */
+  void setTarget(const vpSimBoard &board);
   /*! Twist (v, omega) of F_E in F_E (m/s, rad/s), 6 finite values, held until the next call.
       \throw vpSimException::badDimension / badParameter. */
   void setVelocity(const vpColVector &v);
@@ -54,7 +57,7 @@ public:
 private:
   double m_dt;
   double m_time{0.0};
-  vpHomogeneousMatrix m_fMe, m_flMe, m_fMt, m_tMf, m_stepM;
+  vpHomogeneousMatrix m_fMe, m_eMfl, m_fMt, m_tMf, m_stepM;
   double m_w{0.0}, m_h{0.0};
   bool m_hasTarget{false};
 };

@@ -66,10 +66,5 @@ const char *toString(vpSimRangeStatus s);
     no file is written. */
 vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec);
 
-/*! Index of the first capsule of \p snap (F_0) that touches the board of size \p w x \p h centred in
-    the plane z = 0 of F_T (\p tMf = F_0 expressed in F_T), or -1. A segment is closest to a plane at
-    an end point or where it crosses it; the board's edges are widened by the capsule's radius. */
-int vpCapsuleTouchingBoard(const vpSceneSnapshot &snap, const vpHomogeneousMatrix &tMf, double w, double h);
-
 /*! Writes results/summary.csv (one row per run, columns documented in the README). */
 void writeSummary(const std::string &path, const std::vector<vpRunResult> &results);

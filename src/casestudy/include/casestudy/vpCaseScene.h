@@ -2,7 +2,9 @@
   \file vpCaseScene.h
   \brief The physical set-up of the case study derived from a validated configuration: the Panda
   model, the robot settings, the array mount, the target board, the sensors' settings, the
-  desired pose and the initial joint configuration (inverse kinematics of the initial pose).
+  desired pose and the initial joint configuration (inverse kinematics of the initial pose), built
+  with the simulator's public pieces (vpPandaPaperScene, vpSimBoard, vpPandaModel::inverseKinematics)
+  from the configured numbers.
 */
 #pragma once
 
@@ -31,6 +33,10 @@ public:
 
   /*! The servo library's array from a configured array and a set of (true or estimated) extrinsics. */
   static vpProximityArray makeArray(const vpCaseArrayConfig &array, const std::vector<vpCaseSensorExtrinsics> &ext);
+  /*! The true array \p arrayName of \p cfg (\p caseId = 0), or its estimated model under case
+      \p caseId. \throw vpConfigError naming the keys when the servo library refuses the array
+      (e.g. every sensor ray in one plane: L_e of rank < 3 at every pose). */
+  static vpProximityArray makeArray(const vpCaseConfig &cfg, const std::string &arrayName, int caseId = 0);
 
   bool hasRobot() const { return m_model.has_value(); }
   const vpPandaModel &model() const { return *m_model; }  //!< only when hasRobot()
@@ -43,11 +49,6 @@ public:
   const vpHomogeneousMatrix &fMe_desired() const { return m_fMe_desired; }
   const vpHomogeneousMatrix &fMe_initial() const { return m_fMe_initial; }
   const vpColVector &initialJoints() const { return m_q0; }  //!< only when hasRobot()
-
-  /*! Damped least-squares inverse kinematics of F_E from \p seed; returns false if it does not
-      converge to 1e-9 (m, rad) within the joint limits. */
-  static bool inverseKinematics(const vpPandaModel &model, const vpHomogeneousMatrix &flMe,
-                                const vpHomogeneousMatrix &fMe_target, const vpColVector &seed, vpColVector &q);
 
 private:
   std::optional<vpPandaModel> m_model;
