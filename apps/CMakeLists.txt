@@ -7,6 +7,10 @@ add_executable(vpprox_stability_map vpprox_stability_map.cpp)
 target_link_libraries(vpprox_stability_map PRIVATE casestudy CLI11::CLI11)
 vpprox_set_warnings(vpprox_stability_map)
 
+add_executable(vpprox_sweep vpprox_sweep.cpp)
+target_link_libraries(vpprox_sweep PRIVATE casestudy CLI11::CLI11)
+vpprox_set_warnings(vpprox_sweep)
+
 # Example (issue 17, item 4): the proximity servo loop against vpRobot, on the simulated Panda (and
 # on vpRobotFranka where ViSP has libfranka). Built with the project; installed as a source example.
 add_executable(servo_on_robot examples/servo_on_robot.cpp)

@@ -4,11 +4,25 @@
 //   vpprox_case --all                                   # the 16 runs, results/ + summary.csv
 //   vpprox_case --case 4 --array minimal --law classical
 //   vpprox_case --all --set control.lambda=0.5 --set sensors.seed=7
+//
+// What is on disk after an invocation (README, "Statuses"):
+// - bad input (options, configuration, a run that cannot be set up): nothing, not even the folder;
+// - every result file appears whole or not at all (vpAtomicFile): a write error leaves no file
+//   under the failed file's final name (an older file of that name is removed, since the summary
+//   no longer describes it);
+// - summary.csv describes exactly the runs of this invocation that finished or were interrupted;
+//   it is removed when the runs start and written at the end, so a killed invocation leaves no
+//   summary describing other files;
+// - SIGINT / SIGTERM: the running runs stop at their next control step with status interrupted
+//   (their CSV committed), runs not yet started are skipped, the summary is written.
+#include <algorithm>
 #include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -16,14 +30,129 @@
 
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpCaseRunner.h>
+#include <casestudy/vpClosedLoop.h>
+#include <casestudy/vpOutputFile.h>
 
 namespace fs = std::filesystem;
 
+namespace
+{
+// Exit codes (also in --help and the README).
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitWrite = 3;
+
+const char *const kExitCodesHelp =
+    "Exit codes:\n"
+    "  0    every selected run finished (whatever its status: see summary.csv)\n"
+    "  1    unexpected internal error\n"
+    "  2    bad input: options, configuration, or a run that cannot be set up (initial pose\n"
+    "       unreachable, a sensor that does not see the target); nothing is written, not even the folder\n"
+    "  3    an output file or folder could not be written (the message names it and the OS error),\n"
+    "       or the output folder is in use by another vpprox_case; no file is left half-written\n"
+    "  130  interrupted by SIGINT, 143 by SIGTERM: the running runs stop at their next control step\n"
+    "       with status 'interrupted' (their CSV complete up to there), runs not yet started are\n"
+    "       skipped, summary.csv lists the finished and the interrupted runs; a second signal ends\n"
+    "       the process at once (only temporary files are left then)\n"
+    "Result files are written to a temporary in the same folder and renamed into place when complete;\n"
+    "an existing symbolic link or folder at a result's name is refused, never followed.";
+
+// Set by the SIGINT / SIGTERM handler, read by every run at each control step (vpRunSpec::interrupt).
+std::atomic<bool> gInterrupt{false};
+std::atomic<int> gSignal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "the signal handler may only touch lock-free atomics");
+
+extern "C" void onStopSignal(int sig)
+{
+  int none = 0;
+  gSignal.compare_exchange_strong(none, sig);
+  gInterrupt.store(true);
+}
+
+// The first SIGINT / SIGTERM asks for a clean stop; SA_RESETHAND restores the default action, so a
+// second one of the same kind ends the process at once (leaving only temporaries).
+void installStopHandlers()
+{
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int interruptedExitCode() { return 128 + gSignal.load(); }
+const char *signalName() { return gSignal.load() == SIGINT ? "SIGINT" : "SIGTERM"; }
+
+// f(i) for i in [0, n) on up to \p jobs threads; no new index is handed out once interrupted.
+template <class F>
+void forEachOnPool(std::size_t n, int jobs, const F &f)
+{
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    while (!gInterrupt.load()) {
+      const std::size_t i = next++;
+      if (i >= n) return;
+      f(i);
+    }
+  };
+  std::vector<std::thread> pool;
+  const int k = std::min<int>(jobs, static_cast<int>(n));
+  for (int t = 0; t < k; ++t) pool.emplace_back(worker);
+  for (std::thread &t : pool) t.join();
+}
+
+std::string runName(const vpRunSpec &s)
+{
+  return "case" + std::to_string(s.caseId) + "-" + s.array + "-" + toString(s.law);
+}
+
+// The progress line's verdict: the convergence time of summary.csv, or where the run stopped.
+std::string verdict(const vpRunResult &r)
+{
+  char buf[160];
+  if (r.status == vpRunStatus::Converged && r.timeToConverge)
+    std::snprintf(buf, sizeof(buf), "converged (in %.2f s)", *r.timeToConverge);
+  else if (r.status == vpRunStatus::NotConverged)
+    std::snprintf(buf, sizeof(buf), "not-converged (ran the whole %.2f s)", r.tEnd);
+  else
+    std::snprintf(buf, sizeof(buf), "stopped: %s at t = %.2f s", toString(r.status), r.tEnd);
+  std::string s = buf;
+  if (r.steps > 0) {
+    std::snprintf(buf, sizeof(buf), ", noise-free |e| = %.2f mm, min criterion %.3f", 1e3 * r.finalErrorTrue,
+                  r.minCriterion);
+    s += buf;
+  }
+  return s;
+}
+
+void makeFolder(const fs::path &dir)
+{
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw vpWriteError("cannot create the output folder '" + dir.string() + "': " + ec.message(), ec.value());
+}
+
+// Removes the regular file \p path if there is one (never a link or a folder).
+void removeStale(const std::string &path)
+{
+  std::error_code ec;
+  if (fs::is_regular_file(fs::symlink_status(path, ec))) fs::remove(path, ec);
+}
+
+enum class Failure { none, badInput, write, internal };
+}  // namespace
+
 int main(int argc, char **argv)
 {
+  installStopHandlers();  // first: a signal during validation ends the process with nothing written
+
   CLI::App app{"Plane-to-plane positioning by proximity-based control on a simulated Panda: the four error "
                "cases of Thomas & Chaumette, RA-L 2023 (Section IV). Writes results/case<K>-<array>-<law>.csv "
                "and results/summary.csv."};
+  app.footer(kExitCodesHelp);
   std::string configPath = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
   std::string output;
   int caseId = 0;
@@ -33,8 +162,11 @@ int main(int argc, char **argv)
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> sets;
   app.add_option("--config,-c", configPath, "configuration file (YAML)")->capture_default_str();
-  app.add_option("--case", caseId, "case 1..4 (Section IV-A..D); with --all: all cases")->check(CLI::Range(1, 99));
-  app.add_option("--array", array, "minimal | redundant")->check(CLI::IsMember({"minimal", "redundant"}));
+  app.add_option("--case", caseId, "case id of the configuration, in [1, 1000] (the paper: 1..4, Section IV-A..D); "
+                                   "with --all: only this case")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--array", array, "array name of the configuration (the paper: minimal | redundant); with --all: only "
+                                   "this array");
   app.add_option("--law", law, "classical | new")->check(CLI::IsMember({"classical", "new"}));
   app.add_option("--plant", plant, "bullet (the simulated Panda) | kinematic (an ideal end effector moved by the exact "
                                    "exponential of the twist: no arm)")
@@ -48,11 +180,16 @@ int main(int argc, char **argv)
       ->check(CLI::Range(1.0, 100.0));
   app.add_option("--jobs,-j", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_flag("--quiet,-q", quiet, "no progress lines");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &e) {
+    const int code = app.exit(e);  // prints the help (code 0) or the error
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
 
   if (!all && (caseId == 0 || array.empty() || law.empty())) {
     std::cerr << "vpprox_case: give --all, or --case K --array A --law L (see --help)\n";
-    return 2;
+    return kExitBadInput;
   }
   vpCaseConfig cfg;
   try {
@@ -60,7 +197,7 @@ int main(int argc, char **argv)
     for (const std::string &s : sets) applyOverride(cfg, s);
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_case: configuration error: " << ex.what() << "\n";
-    return 2;
+    return kExitBadInput;
   }
   if (output.empty()) output = cfg.output_dir;
 
@@ -71,7 +208,8 @@ int main(int argc, char **argv)
     s.array = a;
     s.law = l;
     s.plant = *parsePlantKind(plant);
-    const std::string name = "case" + std::to_string(c) + "-" + a + "-" + toString(l);
+    s.interrupt = &gInterrupt;
+    const std::string name = runName(s);
     s.csvPath = (fs::path(output) / (name + ".csv")).string();
     if (render) s.snapshotPrefix = (fs::path(output) / "figures" / name).string();
     if (videoFps > 0) {
@@ -81,6 +219,9 @@ int main(int argc, char **argv)
     specs.push_back(s);
   };
   try {
+    // The selection is checked against the configuration (its ids and array names), with or without --all.
+    if (caseId != 0) cfg.caseById(caseId);
+    if (!array.empty()) cfg.array(array);
     if (all) {
       for (const vpCaseDefinition &c : cfg.cases)
         if (caseId == 0 || c.id == caseId)
@@ -89,70 +230,138 @@ int main(int argc, char **argv)
               for (vpCaseLaw l : cfg.control.laws)
                 if (law.empty() || toString(l) == law) addSpec(c.id, a.name, l);
     } else {
-      cfg.caseById(caseId);
-      cfg.array(array);
       addSpec(caseId, array, law == "classical" ? vpCaseLaw::classical : vpCaseLaw::newLaw);
     }
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_case: " << ex.what() << "\n";
-    return 2;
+    return kExitBadInput;
+  }
+  if (specs.empty()) {
+    std::cerr << "vpprox_case: no run selected (control.laws of the configuration does not contain '" << law
+              << "')\n";
+    return kExitBadInput;
   }
 
-  std::error_code ec;
-  fs::create_directories(output, ec);
-  if (render) fs::create_directories(fs::path(output) / "figures", ec);
-  if (videoFps > 0) fs::create_directories(fs::path(output) / "videos", ec);
-  if (ec) {
-    std::cerr << "vpprox_case: cannot create '" << output << "': " << ec.message() << "\n";
-    return 2;
+  // 1. Every run is set up once without output (inverse kinematics of the initial pose, initial
+  //    readings): a run that would be refused stops the invocation before anything is written.
+  std::vector<std::string> refused(specs.size());
+  std::vector<Failure> setupFailure(specs.size(), Failure::none);
+  forEachOnPool(specs.size(), jobs, [&](std::size_t i) {
+    vpRunSpec dry = specs[i];
+    dry.csvPath.clear();
+    dry.snapshotPrefix.clear();
+    dry.videoPath.clear();
+    try {
+      const vpClosedLoop loop(cfg, dry);
+    } catch (const vpConfigError &ex) {
+      refused[i] = ex.what();
+      setupFailure[i] = Failure::badInput;
+    } catch (const std::exception &ex) {
+      refused[i] = ex.what();
+      setupFailure[i] = Failure::internal;
+    }
+  });
+  bool anyRefused = false, anyInternal = false;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    if (setupFailure[i] == Failure::none) continue;
+    anyRefused = anyRefused || setupFailure[i] == Failure::badInput;
+    anyInternal = anyInternal || setupFailure[i] == Failure::internal;
+    std::cerr << "vpprox_case: " << runName(specs[i]) << ": " << refused[i] << "\n";
+  }
+  if (anyRefused || anyInternal) {
+    std::cerr << "vpprox_case: nothing written\n";
+    return anyInternal ? kExitInternal : kExitBadInput;
+  }
+  if (gInterrupt.load()) {
+    std::cerr << "vpprox_case: interrupted by " << signalName() << " before any run started; nothing written\n";
+    return interruptedExitCode();
   }
 
-  // Independent runs on a pool of threads; results in the canonical order.
-  std::vector<vpRunResult> results(specs.size());
+  // 2. The output folder: created, locked for the invocation, every result name checked (no link,
+  //    no folder), and the previous summary removed (it describes files this invocation replaces).
+  const std::string summaryPath = (fs::path(output) / "summary.csv").string();
+  std::optional<vpOutputLock> lock;
+  try {
+    makeFolder(output);
+    lock.emplace(output);
+    if (render) makeFolder(fs::path(output) / "figures");
+    if (videoFps > 0) makeFolder(fs::path(output) / "videos");
+    vpCheckOutputTarget(summaryPath);
+    for (const vpRunSpec &s : specs) {
+      vpCheckOutputTarget(s.csvPath);
+      if (!s.snapshotPrefix.empty()) {
+        vpCheckOutputTarget(s.snapshotPrefix + "-initial.png");
+        vpCheckOutputTarget(s.snapshotPrefix + "-final.png");
+      }
+      if (!s.videoPath.empty()) vpCheckOutputTarget(s.videoPath);
+    }
+    removeStale(summaryPath);
+  } catch (const vpWriteError &ex) {
+    std::cerr << "vpprox_case: " << ex.what() << "\n";
+    return kExitWrite;
+  }
+
+  // 3. Independent runs on a pool of threads; results in the canonical order.
+  std::vector<std::optional<vpRunResult>> results(specs.size());
   std::vector<std::string> errors(specs.size());
-  std::atomic<std::size_t> next{0};
+  std::vector<Failure> failure(specs.size(), Failure::none);
   std::mutex ioMutex;
   std::size_t done = 0;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < specs.size(); i = next++) {
-      try {
-        results[i] = runCase(cfg, specs[i]);
-      } catch (const std::exception &ex) {
-        errors[i] = ex.what();
-        std::error_code rm;
-        fs::remove(specs[i].csvPath, rm);  // a run that could not start leaves no partial file
-      }
-      std::lock_guard<std::mutex> lock(ioMutex);
-      ++done;
-      if (!quiet) {
-        const vpRunSpec &s = specs[i];
-        std::fprintf(stderr, "[%zu/%zu] case%d-%s-%s: ", done, specs.size(), s.caseId, s.array.c_str(),
-                     toString(s.law));
-        if (!errors[i].empty())
-          std::fprintf(stderr, "error: %s\n", errors[i].c_str());
-        else
-          std::fprintf(stderr, "%s at t = %.2f s, noise-free |e| = %.2f mm, min criterion %.3f\n",
-                       toString(results[i].status), results[i].tEnd, 1e3 * results[i].finalErrorTrue,
-                       results[i].minCriterion);
-      }
+  forEachOnPool(specs.size(), jobs, [&](std::size_t i) {
+    try {
+      results[i] = runCase(cfg, specs[i]);
+    } catch (const vpWriteError &ex) {
+      errors[i] = ex.what();
+      failure[i] = Failure::write;
+    } catch (const vpConfigError &ex) {
+      errors[i] = ex.what();
+      failure[i] = Failure::badInput;
+    } catch (const std::exception &ex) {
+      errors[i] = ex.what();
+      failure[i] = Failure::internal;
     }
-  };
-  std::vector<std::thread> pool;
-  const int n = std::min<int>(jobs, static_cast<int>(specs.size()));
-  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
-  for (std::thread &t : pool) t.join();
+    // A failed run's CSV was never renamed into place; an older file of that name would now sit
+    // beside a summary that does not describe it.
+    if (failure[i] != Failure::none) removeStale(specs[i].csvPath);
+    std::lock_guard<std::mutex> guard(ioMutex);
+    ++done;
+    if (!quiet) {
+      std::fprintf(stderr, "[%zu/%zu] %s: %s\n", done, specs.size(), runName(specs[i]).c_str(),
+                   failure[i] != Failure::none ? ("error: " + errors[i]).c_str() : verdict(*results[i]).c_str());
+    }
+  });
 
-  std::vector<vpRunResult> ok;
-  int failures = 0;
+  std::vector<vpRunResult> finished;
+  bool writeFailed = false, internal = false, badInput = false;
+  std::size_t stoppedByRequest = 0, notStarted = 0;
   for (std::size_t i = 0; i < specs.size(); ++i) {
-    if (errors[i].empty())
-      ok.push_back(results[i]);
-    else {
-      ++failures;
-      std::cerr << "vpprox_case: case" << specs[i].caseId << "-" << specs[i].array << "-" << toString(specs[i].law)
-                << ": " << errors[i] << "\n";
+    if (results[i]) {
+      finished.push_back(*results[i]);
+      if (results[i]->status == vpRunStatus::Interrupted) ++stoppedByRequest;
+    } else if (failure[i] == Failure::none) {
+      ++notStarted;
+    } else {
+      writeFailed = writeFailed || failure[i] == Failure::write;
+      internal = internal || failure[i] == Failure::internal;
+      badInput = badInput || failure[i] == Failure::badInput;
+      std::cerr << "vpprox_case: " << runName(specs[i]) << ": " << errors[i] << "\n";
     }
   }
-  if (!ok.empty()) writeSummary((fs::path(output) / "summary.csv").string(), ok);
-  return failures ? 2 : 0;
+  // 4. The summary of exactly the runs that finished (or were interrupted) in this invocation.
+  if (!finished.empty()) {
+    try {
+      writeSummary(summaryPath, finished);
+    } catch (const vpWriteError &ex) {
+      std::cerr << "vpprox_case: " << ex.what() << "\n";
+      writeFailed = true;
+    }
+  }
+  if (gInterrupt.load())
+    std::cerr << "vpprox_case: interrupted by " << signalName() << ": " << stoppedByRequest
+              << " run(s) stopped early (status interrupted), " << notStarted << " not started\n";
+  if (writeFailed) return kExitWrite;
+  if (internal) return kExitInternal;
+  if (badInput) return kExitBadInput;
+  if (gInterrupt.load()) return interruptedExitCode();
+  return kExitOk;
 }

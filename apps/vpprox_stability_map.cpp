@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -19,7 +20,9 @@
 #include <visp_proximity/vpProximityStability.h>
 
 #include <casestudy/vpCaseConfig.h>
+#include <casestudy/vpCasePrediction.h>
 #include <casestudy/vpCaseScene.h>
+#include <casestudy/vpOutputFile.h>
 
 namespace
 {
@@ -42,23 +45,18 @@ bool evaluate(const vpProximityArray &trueArray, const vpProximityArray &estArra
   n[2] = ePlane.getC();
   // n^_T = R_z(theta) n_T (Section IV-B); R_x for the --normal-axis x what-if.
   const vpColVector nHat = vpRotationMatrix(gAxis == 'z' ? vpRxyzVector(0.0, 0.0, theta) : vpRxyzVector(theta, 0.0, 0.0)) * n;
-  try {
-    const vpColVector delta = trueArray.measure(ePlane);  // noise-free: the map is about the model errors
-    const vpProximityModel truth{trueArray, delta, n};
-    const vpProximityModel est{estArray, delta, nHat};
-    const vpMatrix M = classical ? vpProximityStability::closedLoopClassical(truth, est)
-                                 : vpProximityStability::closedLoopNew(truth, est);
-    const vpStabilityResult r = vpProximityStability::analyse(M);
-    criterion = r.criterion;
-    lambdaMin = r.lambdaMin;
-    return true;
-  } catch (const vpProximityException &) {
-    return false;
-  }
+  // The shared prediction (as vpprox_sweep's): noise-free readings, true L_e times the law's inverse.
+  const std::optional<vpStabilityResult> r =
+      vpPredictStability(trueArray, estArray, ePlane, nHat, classical ? vpCaseLaw::classical : vpCaseLaw::newLaw);
+  if (!r) return false;
+  criterion = r->criterion;
+  lambdaMin = r->lambdaMin;
+  return true;
 }
 }  // namespace
 
-int main(int argc, char **argv)
+// The whole program; main() turns a write error into exit code 3.
+static int run(int argc, char **argv)
 {
   CLI::App app{"Stability criterion min(O_i - rho_i) (eq. 18) and lambda_m (eq. 16) of both laws versus the "
                "surface-normal error theta (exact extrinsics) and versus the extrinsic alpha error (exact "
@@ -68,12 +66,28 @@ int main(int argc, char **argv)
   double thetaMax = 60.0, alphaMax = 40.0;
   app.add_option("--config,-c", configPath, "configuration file (YAML)")->capture_default_str();
   app.add_option("--output,-o", output, "output folder")->capture_default_str();
-  app.add_option("--theta-max", thetaMax, "largest normal error (deg)")->check(CLI::Range(1.0, 89.0));
-  app.add_option("--alpha-max", alphaMax, "largest alpha error (deg)")->check(CLI::Range(1.0, 80.0));
+  // CLI::Range lets NaN through (every comparison with NaN is false): finite numbers only, first.
+  const CLI::Validator finite(
+      [](std::string &s) {
+        char *end = nullptr;
+        const double x = std::strtod(s.c_str(), &end);
+        const bool ok = end != s.c_str() && *end == '\0' && std::isfinite(x);
+        return ok ? std::string() : "Value " + s + " is not a finite number";
+      },
+      "FINITE");
+  app.add_option("--theta-max", thetaMax, "largest normal error (deg)")->check(finite)->check(CLI::Range(1.0, 89.0));
+  app.add_option("--alpha-max", alphaMax, "largest alpha error (deg)")->check(finite)->check(CLI::Range(1.0, 80.0));
   std::string axis = "z";
   app.add_option("--normal-axis", axis, "axis of F_E of the normal error: z (the paper) or x (what-if)")
       ->check(CLI::IsMember({"x", "z"}));
-  CLI11_PARSE(app, argc, argv);
+  app.footer("Exit codes: 0 written; 2 bad option or configuration (nothing written); 3 the output folder or file "
+             "could not be written (the message names it; the CSV appears whole or not at all).");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
   gAxis = axis[0];
 
   vpCaseConfig cfg;
@@ -85,20 +99,16 @@ int main(int argc, char **argv)
   }
   // Plane in F_E at the desired pose (y_E = -D) and at the initial pose (turned by rx, rz about
   // the origin of F_E, origin at distance_m): n_i = R^T (0, 1, 0), D_i = distance_m.
-  const vpRotationMatrix R(vpRxyzVector(cfg.initial.rx_deg * kDeg, 0.0, cfg.initial.rz_deg * kDeg));
-  const vpColVector n0 = R.t() * vpColVector({0.0, 1.0, 0.0});
-  const Pose poses[] = {{"desired", vpPlane(0.0, 1.0, 0.0, cfg.desired_distance_m)},
-                        {"initial", vpPlane(n0[0], n0[1], n0[2], cfg.initial.distance_m)}};
+  const Pose poses[] = {{"desired", vpCasePosePlane(cfg, vpCasePose::desired)},
+                        {"initial", vpCasePosePlane(cfg, vpCasePose::initial)}};
 
-  std::filesystem::create_directories(output);
+  std::error_code ec;
+  std::filesystem::create_directories(output, ec);
+  if (ec) throw vpWriteError("cannot create the output folder '" + output + "': " + ec.message(), ec.value());
   const std::string path =
       (std::filesystem::path(output) / (axis == "z" ? "stability_map.csv" : "stability_map_axis_" + axis + ".csv")).string();
-  std::ofstream f(path);
-  if (!f) {
-    std::cerr << "vpprox_stability_map: cannot write " << path << "\n";
-    return 2;
-  }
-  f << "sweep,error_deg,array,law,pose,criterion,lambda_min\n";
+  vpAtomicFile f(path);  // whole or not at all: renamed into place by commit() below
+  f.write("sweep,error_deg,array,law,pose,criterion,lambda_min\n");
   char buf[256];
   for (const vpCaseArrayConfig &a : cfg.arrays) {
     const vpProximityArray trueArray = vpCaseScene::makeArray(a, a.sensors);
@@ -113,7 +123,7 @@ int main(int argc, char **argv)
           if (std::isnan(firstLambdaNegative) && l <= 0) firstLambdaNegative = th;
           std::snprintf(buf, sizeof(buf), "theta,%.1f,%s,%s,%s,%.9g,%.9g\n", th, a.name.c_str(),
                         classical ? "classical" : "new", p.name, c, l);
-          f << buf;
+          f.write(buf);
         }
         auto deg = [](double x) {
           char b[32];
@@ -143,13 +153,24 @@ int main(int argc, char **argv)
           if (std::isnan(firstLambdaNegative) && l <= 0) firstLambdaNegative = al;
           std::snprintf(buf, sizeof(buf), "alpha,%.1f,%s,%s,%s,%.9g,%.9g\n", al, a.name.c_str(),
                         classical ? "classical" : "new", p.name, c, l);
-          f << buf;
+          f.write(buf);
         }
         std::printf("%-9s %-9s %-7s: alpha sweep (r^, d^ = 1.2): criterion <= 0 from %s, lambda_m <= 0 from %s\n",
                     a.name.c_str(), classical ? "classical" : "new", p.name, deg(firstNegative).c_str(),
                     deg(firstLambdaNegative).c_str());
       }
   }
+  f.commit();
   std::printf("vpprox_stability_map: wrote %s\n", path.c_str());
   return 0;
+}
+
+int main(int argc, char **argv)
+{
+  try {
+    return run(argc, argv);
+  } catch (const vpWriteError &ex) {  // the temporary is already removed: no partial CSV
+    std::cerr << "vpprox_stability_map: " << ex.what() << "\n";
+    return 3;
+  }
 }

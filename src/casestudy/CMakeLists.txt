@@ -8,6 +8,10 @@ add_library(casestudy STATIC
   vpClosedLoop.cpp
   vpCaseNormalEstimate.cpp
   vpCsvLog.cpp
+  vpOutputFile.cpp
+  vpYamlRead.cpp
+  vpCasePrediction.cpp
+  vpSweep.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(casestudy PUBLIC proximity sim yaml-cpp PRIVATE Eigen3::Eigen)

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include <casestudy/vpClosedLoop.h>
+#include <casestudy/vpOutputFile.h>
 
 const char *toString(vpCaseLaw law) { return law == vpCaseLaw::classical ? "classical" : "new"; }
 
@@ -30,22 +30,29 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
 
 void writeSummary(const std::string &path, const std::vector<vpRunResult> &results)
 {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot open '" + path + "' for writing");
-  f << "case,array,law,status,final_error_true_m,time_to_converge_s,min_criterion,min_lambda_min,"
-       "initial_error_true_m,t_end_s,steps,message\n";
+  // The whole summary is built, then written through vpAtomicFile: it appears complete under its
+  // name, or not at all (vpWriteError naming the file).
+  std::string text = "case,array,law,status,final_error_true_m,time_to_converge_s,min_criterion,min_lambda_min,"
+                     "initial_error_true_m,t_end_s,steps,message\n";
   char buf[64];
   auto num = [&](double x) {
     std::snprintf(buf, sizeof(buf), "%.9g", x);
     return std::string(buf);
   };
+  // A run stopped before its first row (interrupted at t = 0) measured nothing: those fields are
+  // empty, not 0.
+  auto measured = [&](const vpRunResult &r, double x) { return r.steps > 0 ? num(x) : std::string(); };
   for (const vpRunResult &r : results) {
     std::string msg = r.message;
     std::replace(msg.begin(), msg.end(), ',', ';');
     std::replace(msg.begin(), msg.end(), '"', '\'');
-    f << r.spec.caseId << ',' << r.spec.array << ',' << toString(r.spec.law) << ',' << toString(r.status) << ','
-      << num(r.finalErrorTrue) << ',' << (r.timeToConverge ? num(*r.timeToConverge) : std::string()) << ','
-      << num(r.minCriterion) << ',' << num(r.minLambdaMin) << ',' << num(r.initialErrorTrue) << ',' << num(r.tEnd)
-      << ',' << r.steps << ',' << msg << '\n';
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    text += std::to_string(r.spec.caseId) + ',' + r.spec.array + ',' + toString(r.spec.law) + ',' + toString(r.status) +
+            ',' + measured(r, r.finalErrorTrue) + ',' + (r.timeToConverge ? num(*r.timeToConverge) : std::string()) +
+            ',' + measured(r, r.minCriterion) + ',' + measured(r, r.minLambdaMin) + ',' +
+            measured(r, r.initialErrorTrue) + ',' + num(r.tEnd) + ',' + std::to_string(r.steps) + ',' + msg + '\n';
   }
+  vpAtomicFile f(path);
+  f.write(text);
+  f.commit();
 }

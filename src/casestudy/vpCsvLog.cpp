@@ -1,8 +1,6 @@
 #include <casestudy/vpCsvLog.h>
 
 #include <charconv>
-#include <cerrno>
-#include <cstring>
 #include <stdexcept>
 
 namespace
@@ -11,14 +9,9 @@ namespace
 constexpr std::size_t kMaxField = 32;
 }  // namespace
 
-vpCsvLog::~vpCsvLog() { close(); }
-
 void vpCsvLog::open(const std::string &path, const std::vector<std::string> &columns)
 {
-  close();
-  m_file = std::fopen(path.c_str(), "w");
-  if (!m_file)
-    throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
+  m_out.open(path);  // abandons a file still open
   m_path = path;
   m_columns = columns.size();
   std::string header;
@@ -27,8 +20,8 @@ void vpCsvLog::open(const std::string &path, const std::vector<std::string> &col
     header += columns[i];
   }
   header += '\n';
-  std::fputs(header.c_str(), m_file);
-  std::fflush(m_file);
+  m_out.write(header);
+  m_out.flush();
   m_line.assign(kMaxField * m_columns + 1, '\0');
   m_length = 0;
   m_inRow = 0;
@@ -56,23 +49,21 @@ void vpCsvLog::add(const double *x, int n)
 
 void vpCsvLog::endRow()
 {
-  if (!m_file) throw std::logic_error("vpCsvLog: row written to a closed file");
+  if (!m_out.isOpen()) throw std::logic_error("vpCsvLog: row written to a closed file");
   if (m_inRow != m_columns)
     throw std::logic_error("vpCsvLog: " + m_path + ": row has " + std::to_string(m_inRow) + " values, header has " +
                            std::to_string(m_columns));
   m_line[m_length++] = '\n';
-  std::fwrite(m_line.data(), 1, m_length, m_file);
-  std::fflush(m_file);
+  // Row by row into the temporary: a run that dies keeps every row it ended.
+  m_out.write(m_line.data(), m_length);
+  m_out.flush();
   m_length = 0;
   m_inRow = 0;
 }
 
 void vpCsvLog::close()
 {
-  if (m_file) {
-    std::fclose(m_file);
-    m_file = nullptr;
-  }
+  if (m_out.isOpen()) m_out.commit();
 }
 
 std::vector<std::string> vpCsvLog::runColumns(int nSensors, bool withJoints)

@@ -8,5 +8,18 @@ vpprox_add_gtest(test_casestudy_app TIMEOUT 60 SOURCES test_app.cpp LIBS casestu
 # The executable under test: its path, and built before the test.
 target_compile_definitions(test_casestudy_app PRIVATE VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>")
 add_dependencies(test_casestudy_app vpprox_case)
+# Checked and atomic writes, output-folder locks, interruptions (issue 15 items 2, 3, 5): unit tests
+# of vpAtomicFile / vpOutputLock, and both executables run as child processes.
+vpprox_add_gtest(test_output_safety TIMEOUT 60 SOURCES test_output_safety.cpp LIBS casestudy)
+target_compile_definitions(test_output_safety PRIVATE VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>"
+                                                      VPPROX_STABILITY_MAP_EXE="$<TARGET_FILE:vpprox_stability_map>")
+add_dependencies(test_output_safety vpprox_case vpprox_stability_map)
 # The four readings of the normal error (issue 12).
 vpprox_add_gtest(test_casestudy_normal_estimate TIMEOUT 60 SOURCES testNormalEstimate.cpp LIBS casestudy)
+# Sweeps (issue 13 items 2, 3, 5): the sweep file's rules, --jobs, resume, against vpprox_case and
+# vpprox_stability_map; the executables run as child processes (short kinematic runs, 2 s Bullet runs).
+vpprox_add_gtest(test_sweep TIMEOUT 120 SOURCES test_sweep.cpp LIBS casestudy)
+target_compile_definitions(test_sweep PRIVATE VPPROX_SWEEP_EXE="$<TARGET_FILE:vpprox_sweep>"
+                                              VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>"
+                                              VPPROX_STABILITY_MAP_EXE="$<TARGET_FILE:vpprox_stability_map>")
+add_dependencies(test_sweep vpprox_sweep vpprox_case vpprox_stability_map)

@@ -731,8 +731,12 @@ TEST(CaseRunnerStop, NonFiniteReadingKeepsTheRowsBefore)
   int calls = 0, flushFailures = 0;
   const std::string path = s.csvPath;
   s.perturbReadings = [&](double t, vpColVector &d) {
-    // Step k = calls: header + k rows must be on disk already.
-    if (countLines(path) != static_cast<std::size_t>(calls) + 1) ++flushFailures;
+    // Step k = calls: header + k rows must be on disk already, in the run's temporary file (the
+    // CSV appears under its name when the run ends: vpAtomicFile).
+    std::size_t lines = 0;
+    for (const auto &e : fs::directory_iterator(fs::path(path).parent_path()))
+      if (e.path().filename().string().rfind(".run.csv.tmp.", 0) == 0) lines = countLines(e.path().string());
+    if (lines != static_cast<std::size_t>(calls) + 1) ++flushFailures;
     ++calls;
     if (t >= tNaN - 1e-9) d[2] = std::nan("");
   };

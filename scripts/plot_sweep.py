@@ -1,0 +1,341 @@
+#!/usr/bin/python3
+"""Maps of a vpprox_sweep result folder (points.csv): outcome and time to converge over the axes.
+
+    /usr/bin/python3 scripts/plot_sweep.py results/sweeps/theta
+    /usr/bin/python3 scripts/plot_sweep.py results/sweeps/* --format png --dpi 200
+    /usr/bin/python3 scripts/plot_sweep.py --help
+
+Writes into <dir>/figures/ (PNG and PDF by default), one panel per array (rows) and law (columns):
+  1 axis:   outcome_<axis>.<fmt>   the predicted criterion of eq. (18) at the initial and the desired
+                                   pose (lines, with its zero line) and the simulated run's minimal
+                                   criterion (dots) over the axis, the background coloured by the
+                                   simulated outcome;
+            time_<axis>.<fmt>      time to converge over the axis, markers coloured by the outcome,
+                                   dashed where the predicted criterion crosses zero.
+  2+ axes:  outcome_<x>_vs_<y>[_at_<others>].<fmt> and time_<x>_vs_<y>[...].<fmt>, for every pair of
+            axes (the other axes fixed at each of their values when they have at most 4, else the
+            pair is skipped): heat maps of the outcome (categorical) and of the time to converge
+            (grey: never converged), with the zero line of the prediction, min(criterion at the
+            initial pose, criterion at the desired pose) = 0: inside it (+) both are > 0, the
+            Gershgorin test predicts a stable closed loop. A random design is drawn as scattered
+            points, the zero line from a triangulation.
+
+Exit status: 0 figures written; 2 bad arguments, or a folder without a readable, non-empty points.csv
+(nothing is created for it).
+"""
+import argparse
+import csv
+import math
+import os
+import re
+import sys
+
+FORMATS = ("png", "pdf", "svg")
+FIXED = ("point", "array", "law")
+RESULT_COLUMNS = ("status", "time_to_converge_s", "final_error_true_m", "min_criterion", "min_lambda_min",
+                  "predicted_criterion_initial", "predicted_criterion_desired", "t_end_s", "message")
+# Outcomes in a fixed order and colour (Okabe-Ito where possible; refused light grey).
+OUTCOMES = ("converged", "not-converged", "diverged", "target-lost", "joint-limit", "singular", "collision",
+            "non-finite", "refused", "error")
+OUTCOME_COLOURS = ("#009E73", "#E69F00", "#D55E00", "#CC79A7", "#0072B2", "#56B4E9", "#000000", "#F0E442",
+                   "#DDDDDD", "#999999")
+MAX_SLICE_VALUES = 4
+
+
+def fail(msg):
+    print(f"plot_sweep: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(
+        prog="plot_sweep.py",
+        description="Heat maps (2+ axes) or curves (1 axis) of the outcome and time to converge of a vpprox_sweep "
+                    "result folder, one panel per array and law, with the zero line of the predicted criterion "
+                    "(eq. 18). Written into <dir>/figures/.",
+        epilog="Exit status: 0 written; 2 bad arguments or a folder without a readable, non-empty points.csv.")
+    p.add_argument("dirs", nargs="+", help="result folders of vpprox_sweep -o (holding points.csv)")
+    p.add_argument("--format", default="png,pdf", help="comma-separated among png, pdf, svg (default png,pdf)")
+    p.add_argument("--dpi", type=int, default=200, help="resolution of raster formats (default 200)")
+    args = p.parse_args(argv)
+    args.formats = [f.strip() for f in args.format.split(",") if f.strip()]
+    bad = [f for f in args.formats if f not in FORMATS]
+    if bad or not args.formats:
+        p.error(f"--format: {', '.join(bad) or 'empty'} not among {', '.join(FORMATS)}")
+    if not 20 <= args.dpi <= 1200:
+        p.error("--dpi: allowed 20 to 1200")
+    return args
+
+
+def number(s):
+    if s is None or s == "":
+        return math.nan
+    try:
+        return float(s)
+    except ValueError:
+        return math.nan
+
+
+def read_points(folder):
+    """(axes, rows) of <folder>/points.csv; exits with status 2 when missing, unreadable or empty."""
+    path = os.path.join(folder, "points.csv")
+    if not os.path.isdir(folder):
+        fail(f"{folder}: no such folder (a vpprox_sweep -o folder is expected)")
+    if not os.path.isfile(path):
+        journal = os.path.join(folder, "points.journal.csv")
+        hint = " (the sweep is not finished: rerun the same vpprox_sweep command)" if os.path.exists(journal) else ""
+        fail(f"{path}: missing{hint}")
+    try:
+        with open(path, newline="") as f:
+            reader = csv.reader(f)
+            header = next(reader, None)
+            rows = [r for r in reader if r]
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        fail(f"{path}: cannot read: {e}")
+    if not header:
+        fail(f"{path}: empty")
+    if tuple(header[:3]) != FIXED or tuple(header[-len(RESULT_COLUMNS):]) != RESULT_COLUMNS:
+        fail(f"{path}: not a vpprox_sweep points.csv (header {','.join(header or [])[:120]})")
+    if not rows:
+        fail(f"{path}: no rows")
+    axes = header[3:len(header) - len(RESULT_COLUMNS)]
+    if not axes:
+        fail(f"{path}: no axis column")
+    out = []
+    for i, r in enumerate(rows, start=2):
+        if len(r) != len(header):
+            fail(f"{path}:{i}: {len(r)} fields, the header has {len(header)}")
+        out.append(dict(zip(header, r)))
+    return axes, out
+
+
+class AxisScale:
+    """Positions of an axis's values: the numbers themselves, or indices for names."""
+
+    def __init__(self, key, values):
+        self.key = key
+        uniq = sorted(set(values), key=lambda v: (math.isnan(number(v)), number(v), v))
+        self.numeric = all(not math.isnan(number(v)) for v in uniq)
+        self.labels = uniq
+        self.pos = {v: (number(v) if self.numeric else float(i)) for i, v in enumerate(uniq)}
+
+    def __call__(self, v):
+        return self.pos[v]
+
+    def label(self):
+        return self.key
+
+
+def slug(s):
+    return re.sub(r"[^A-Za-z0-9]+", "_", s).strip("_")[:60]
+
+
+def panels(rows):
+    arrays = list(dict.fromkeys(r["array"] for r in rows))
+    laws = list(dict.fromkeys(r["law"] for r in rows))
+    return arrays, laws
+
+
+def outcome_index(status):
+    return OUTCOMES.index(status) if status in OUTCOMES else OUTCOMES.index("error")
+
+
+def predicted_min(r):
+    a, b = number(r["predicted_criterion_initial"]), number(r["predicted_criterion_desired"])
+    return math.nan if math.isnan(a) or math.isnan(b) else min(a, b)
+
+
+def save(fig, folder, name, args):
+    os.makedirs(os.path.join(folder, "figures"), exist_ok=True)
+    written = []
+    for fmt in args.formats:
+        path = os.path.join(folder, "figures", f"{name}.{fmt}")
+        fig.savefig(path, dpi=args.dpi, bbox_inches="tight")
+        written.append(path)
+    return written
+
+
+def legend_outcomes(fig, present, mpatches):
+    handles = [mpatches.Patch(color=OUTCOME_COLOURS[i], label=OUTCOMES[i]) for i in sorted(present)]
+    fig.legend(handles=handles, loc="upper center", ncol=min(len(handles), 6), fontsize=7, frameon=False,
+               bbox_to_anchor=(0.5, 0.0))
+
+
+def plot_1d(folder, axis, rows, args, plt, mpatches):
+    arrays, laws = panels(rows)
+    scale = AxisScale(axis, [r[axis] for r in rows])
+    written = []
+    present = {outcome_index(r["status"]) for r in rows}
+    for kind in ("outcome", "time"):
+        fig, axs = plt.subplots(len(arrays), len(laws), figsize=(3.3 * len(laws), 2.3 * len(arrays)), squeeze=False,
+                                sharex=True, layout="constrained")
+        for i, arr in enumerate(arrays):
+            for j, law in enumerate(laws):
+                ax = axs[i][j]
+                sel = sorted((r for r in rows if r["array"] == arr and r["law"] == law), key=lambda r: scale(r[axis]))
+                xs = [scale(r[axis]) for r in sel]
+                if not sel:
+                    continue
+                # half-way boundaries between neighbouring values, for the background bands
+                edges = [xs[0] - (xs[1] - xs[0]) / 2 if len(xs) > 1 else xs[0] - 0.5]
+                edges += [(a + b) / 2 for a, b in zip(xs, xs[1:])]
+                edges.append(xs[-1] + (xs[-1] - xs[-2]) / 2 if len(xs) > 1 else xs[0] + 0.5)
+                pmin = [predicted_min(r) for r in sel]
+                crossings = [(a + b) / 2 for a, b, pa, pb in zip(xs, xs[1:], pmin, pmin[1:])
+                             if not math.isnan(pa) and not math.isnan(pb) and (pa > 0) != (pb > 0)]
+                if kind == "outcome":
+                    for k, r in enumerate(sel):
+                        ax.axvspan(edges[k], edges[k + 1], color=OUTCOME_COLOURS[outcome_index(r["status"])],
+                                   alpha=0.35, lw=0)
+                    ax.plot(xs, [number(r["predicted_criterion_initial"]) for r in sel], "-", color="#0072B2",
+                            lw=1.2, label="predicted, initial pose")
+                    ax.plot(xs, [number(r["predicted_criterion_desired"]) for r in sel], "--", color="#D55E00",
+                            lw=1.2, label="predicted, desired pose")
+                    ax.plot(xs, [number(r["min_criterion"]) for r in sel], ".", color="k", ms=3,
+                            label="simulated run: min over the run")
+                    ax.axhline(0.0, color="k", lw=0.8)
+                    ax.set_ylabel("criterion (eq. 18)", fontsize=7)
+                    if i == 0 and j == 0:
+                        ax.legend(fontsize=6, loc="lower center")
+                else:
+                    for r, x in zip(sel, xs):
+                        t = number(r["time_to_converge_s"])
+                        ax.plot([x], [t if not math.isnan(t) else 0.0], "o" if not math.isnan(t) else "x", ms=3,
+                                color=OUTCOME_COLOURS[outcome_index(r["status"])])
+                    for c in crossings:
+                        ax.axvline(c, color="k", ls="--", lw=0.8)
+                    ax.set_ylabel("time to converge (s)\n(x: never)", fontsize=7)
+                ax.set_title(f"{arr}, {law}", fontsize=8)
+                ax.tick_params(labelsize=7)
+                if not scale.numeric:
+                    ax.set_xticks(range(len(scale.labels)))
+                    ax.set_xticklabels(scale.labels, rotation=30, fontsize=6)
+                if i == len(arrays) - 1:
+                    ax.set_xlabel(axis, fontsize=7)
+        legend_outcomes(fig, present, mpatches)
+        fig.suptitle(f"{os.path.basename(os.path.normpath(folder))}: "
+                     + ("outcome and criterion" if kind == "outcome" else "time to converge")
+                     + (" (dashed: predicted criterion crosses 0)" if kind == "time" else ""), fontsize=9)
+        written += save(fig, folder, f"{kind}_{slug(axis)}", args)
+        plt.close(fig)
+    return written
+
+
+def plot_pair(folder, xa, ya, fixed, rows, args, plt, mpatches, mcolors, tri):
+    import numpy as np
+    arrays, laws = panels(rows)
+    sx, sy = AxisScale(xa, [r[xa] for r in rows]), AxisScale(ya, [r[ya] for r in rows])
+    written = []
+    present = {outcome_index(r["status"]) for r in rows}
+    cmap = mcolors.ListedColormap(OUTCOME_COLOURS)
+    norm = mcolors.BoundaryNorm(np.arange(-0.5, len(OUTCOMES) + 0.5), cmap.N)
+    tmax = max([number(r["t_end_s"]) for r in rows if not math.isnan(number(r["t_end_s"]))] + [1.0])
+    suffix = "".join(f"_at_{slug(k)}_{slug(v)}" for k, v in fixed)
+    title_fixed = ", ".join(f"{k} = {v}" for k, v in fixed)
+    for kind in ("outcome", "time"):
+        fig, axs = plt.subplots(len(arrays), len(laws), figsize=(3.4 * len(laws), 2.9 * len(arrays)), squeeze=False,
+                                layout="constrained")
+        im = None
+        for i, arr in enumerate(arrays):
+            for j, law in enumerate(laws):
+                ax = axs[i][j]
+                sel = [r for r in rows if r["array"] == arr and r["law"] == law]
+                if not sel:
+                    continue
+                xs, ys = sorted({sx(r[xa]) for r in sel}), sorted({sy(r[ya]) for r in sel})
+                cells = {(sx(r[xa]), sy(r[ya])): r for r in sel}
+                is_grid = len(cells) == len(sel) == len(xs) * len(ys) and len(xs) > 1 and len(ys) > 1
+                val = (lambda r: float(outcome_index(r["status"]))) if kind == "outcome" else \
+                    (lambda r: number(r["time_to_converge_s"]))
+                if is_grid:
+                    Z = np.array([[val(cells[(x, y)]) for x in xs] for y in ys])
+                    P = np.array([[predicted_min(cells[(x, y)]) for x in xs] for y in ys])
+                    if kind == "outcome":
+                        im = ax.pcolormesh(xs, ys, Z, cmap=cmap, norm=norm, shading="nearest")
+                    else:
+                        ax.set_facecolor("#BBBBBB")
+                        im = ax.pcolormesh(xs, ys, np.ma.masked_invalid(Z), cmap="viridis", vmin=0, vmax=tmax,
+                                           shading="nearest")
+                    if np.isfinite(P).sum() >= 4 and np.nanmin(P) < 0 < np.nanmax(P):
+                        ax.contour(xs, ys, np.ma.masked_invalid(P), levels=[0.0], colors="k", linewidths=1.2)
+                else:
+                    X = np.array([sx(r[xa]) for r in sel])
+                    Y = np.array([sy(r[ya]) for r in sel])
+                    Z = np.array([val(r) for r in sel])
+                    P = np.array([predicted_min(r) for r in sel])
+                    if kind == "outcome":
+                        im = ax.scatter(X, Y, c=Z, cmap=cmap, norm=norm, s=10)
+                    else:
+                        never = ~np.isfinite(Z)
+                        ax.scatter(X[never], Y[never], c="#BBBBBB", s=10, marker="x")
+                        im = ax.scatter(X[~never], Y[~never], c=Z[~never], cmap="viridis", vmin=0, vmax=tmax, s=10)
+                    ok = np.isfinite(P)
+                    if ok.sum() >= 4 and P[ok].min() < 0 < P[ok].max():
+                        try:
+                            ax.tricontour(tri.Triangulation(X[ok], Y[ok]), P[ok], levels=[0.0], colors="k",
+                                          linewidths=1.2)
+                        except (ValueError, RuntimeError):
+                            pass
+                ax.set_title(f"{arr}, {law}", fontsize=8)
+                ax.tick_params(labelsize=7)
+                ax.set_xlabel(xa, fontsize=6)
+                ax.set_ylabel(ya, fontsize=6)
+                for s, setter, tick in ((sx, ax.set_xticks, ax.set_xticklabels), (sy, ax.set_yticks, ax.set_yticklabels)):
+                    if not s.numeric:
+                        setter(range(len(s.labels)))
+                        tick(s.labels, fontsize=6)
+        if kind == "outcome":
+            legend_outcomes(fig, present, mpatches)
+        elif im is not None:
+            cb = fig.colorbar(im, ax=axs, shrink=0.8)
+            cb.set_label("time to converge (s); grey: never", fontsize=7)
+        fig.suptitle(f"{os.path.basename(os.path.normpath(folder))}: "
+                     + ("outcome" if kind == "outcome" else "time to converge")
+                     + (f" ({title_fixed})" if title_fixed else "")
+                     + "\nblack line: predicted criterion = 0 (eq. 18, min over the initial and desired poses)",
+                     fontsize=8)
+        written += save(fig, folder, f"{kind}_{slug(xa)}_vs_{slug(ya)}{suffix}", args)
+        plt.close(fig)
+    return written
+
+
+def plot_folder(folder, args, plt, mpatches, mcolors, tri):
+    axes, rows = read_points(folder)
+    if len(axes) == 1:
+        return plot_1d(folder, axes[0], rows, args, plt, mpatches)
+    written = []
+    values = {a: list(dict.fromkeys(r[a] for r in rows)) for a in axes}
+    for i in range(len(axes)):
+        for j in range(i + 1, len(axes)):
+            others = [a for a in axes if a not in (axes[i], axes[j])]
+            if any(len(values[a]) > MAX_SLICE_VALUES for a in others):
+                print(f"plot_sweep: {folder}: {axes[i]} vs {axes[j]} skipped (another axis has more than "
+                      f"{MAX_SLICE_VALUES} values)", file=sys.stderr)
+                continue
+            slices = [[]]
+            for a in others:
+                slices = [s + [(a, v)] for s in slices for v in values[a]]
+            for fixed in slices:
+                sel = [r for r in rows if all(r[a] == v for a, v in fixed)]
+                written += plot_pair(folder, axes[i], axes[j], fixed, sel, args, plt, mpatches, mcolors, tri)
+    return written
+
+
+def main(argv):
+    args = parse_args(argv)
+    for d in args.dirs:  # every folder checked before anything is drawn
+        read_points(d)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.colors as mcolors
+    import matplotlib.patches as mpatches
+    import matplotlib.pyplot as plt
+    import matplotlib.tri as tri
+    for d in args.dirs:
+        for path in plot_folder(d, args, plt, mpatches, mcolors, tri):
+            print(f"plot_sweep: wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

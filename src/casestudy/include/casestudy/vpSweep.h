@@ -1,0 +1,165 @@
+/*!
+  \file vpSweep.h
+  \brief Sweeps of the case study (issue 13): convergence domains and error budgets, by simulation
+  and by prediction side by side. A sweep file (YAML, validated as strictly as config/paper.yaml)
+  names the case the points start from, the arrays, laws and plant, and one or more axes (any key
+  that --set accepts, with values or a range); a grid or a seeded random design gives the points.
+  Every (point, array, law) is one closed-loop run (runCase) plus the criterion of eq. (18)
+  predicted without simulation at the initial and desired poses (vpPredictCase).
+
+  \code
+  const vpCaseConfig cfg = loadCaseConfig("config/paper.yaml");
+  const vpSweepSpec spec = loadSweep("config/sweeps/theta.yaml", cfg);   // refused before anything runs
+  const vpSweepPlan plan(cfg, spec);                                     // the points, in order
+  vpSweepOptions opt;
+  opt.outDir = "results/sweeps/theta";
+  runSweep(plan, opt);          // points.csv, summary.md (resumable through points.journal.csv)
+  \endcode
+
+  Sweep file:
+  \verbatim
+  sweep:
+    case: 4                      # id of the case the points start from (required)
+    arrays: [minimal, redundant] # default: every array of the configuration
+    laws: [classical, new]       # default: the configuration's control.laws
+    plant: kinematic             # bullet | kinematic (required)
+    design: grid                 # grid (every combination, row-major, first axis slowest) | random
+    points: 100                  # random only: the number of points (required there)
+    seed: 1                      # sweep seed (default 1): random draws and every point's noise seed
+    axes:                        # 1 to 8 axes
+      - key: cases[id=4].normal_error_deg     # any key --set accepts; the points.csv column
+        values: [0, 10, 20]                   # scalars, or:
+        range: {start: -60, stop: 60, count: 121}   # grid: linspace; random: uniform in [start, stop]
+        linked:                               # optional: keys set with the axis, to factor x value
+          - {key: cases[id=4].normal_error_deg, factor: 1}
+  \endverbatim
+*/
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <casestudy/vpCaseConfig.h>
+#include <casestudy/vpCasePlant.h>
+
+/*! A key set together with an axis: key = factor x the axis value. */
+struct vpSweepLinkedKey {
+  std::string key;
+  double factor{1.0};
+};
+
+/*! One axis of a sweep. */
+struct vpSweepAxis {
+  std::string key;                      //!< the configuration key (and the points.csv column)
+  std::vector<vpSweepLinkedKey> linked; //!< keys moved with it (numeric axes only)
+  std::vector<std::string> values;      //!< grid values as text (a range: its linspace); random: the choices
+  bool isRange{false};                  //!< given as a range (random design: uniform in [start, stop])
+  double start{0.0}, stop{0.0};
+};
+
+/*! A validated sweep file. */
+struct vpSweepSpec {
+  enum class Design { grid, random };
+  std::string source_name;  //!< the file name (messages)
+  std::string source_text;  //!< the YAML text (fingerprint of the journal)
+  int caseId{0};
+  std::vector<std::string> arrays;
+  std::vector<vpCaseLaw> laws;
+  vpCasePlantKind plant{vpCasePlantKind::kinematic};
+  Design design{Design::grid};
+  std::size_t randomPoints{0};  //!< random design: the number of points
+  std::uint64_t seed{1};
+  std::vector<vpSweepAxis> axes;
+};
+
+/*! Loads and validates the sweep file \p path against \p cfg: every key (type, range, unknown keys
+    with a suggestion), the case, arrays and laws named, and each axis key applied with its first
+    and last value to a copy of \p cfg (applyOverride), so that a bad key or value is refused here,
+    before anything runs. \throw vpConfigError naming the file (and line), the key, the value and
+    what is allowed. */
+vpSweepSpec loadSweep(const std::string &path, const vpCaseConfig &cfg);
+/*! Same from a text; \p name is used in the messages in place of a file name. */
+vpSweepSpec loadSweepFromString(const std::string &text, const std::string &name, const vpCaseConfig &cfg);
+
+/*! The noise seed (sensors.seed) of point \p p: a fixed hash of (sweep seed, point index)
+    (splitmix64 twice, the high 32 bits), so that results never depend on the order of execution. */
+std::uint32_t vpSweepPointSeed(std::uint64_t sweepSeed, std::size_t p);
+
+/*! The points of a sweep, in their fixed order: grid, row-major over the axes in file order (the
+    last axis fastest); random, each point's axes drawn in order from one std::mt19937_64 seeded
+    by the sweep seed (a range: start + (stop - start) u, u = the draw's 53 high bits / 2^53; a
+    list: entry floor(u n)). */
+class vpSweepPlan
+{
+public:
+  vpSweepPlan(const vpCaseConfig &cfg, const vpSweepSpec &spec);
+
+  const vpCaseConfig &baseConfig() const { return m_cfg; }
+  const vpSweepSpec &spec() const { return m_spec; }
+  std::size_t points() const { return m_values.size(); }
+  /*! Point-runs: points x arrays x laws, index ((p * arrays) + a) * laws + l. */
+  std::size_t runs() const { return points() * m_spec.arrays.size() * m_spec.laws.size(); }
+  /*! The axis values (text, as passed to applyOverride) of point \p p. */
+  const std::vector<std::string> &values(std::size_t p) const { return m_values[p]; }
+  /*! The configuration of point \p p: sensors.seed = vpSweepPointSeed, then the axis values (and
+      linked keys), each through applyOverride. \throw vpConfigError when the configuration refuses
+      the combination. */
+  vpCaseConfig pointConfig(std::size_t p) const;
+
+private:
+  vpCaseConfig m_cfg;
+  vpSweepSpec m_spec;
+  std::vector<std::vector<std::string>> m_values;
+};
+
+/*! One row of points.csv: the outcome of one point-run, numbers as text (shortest round-trip,
+    empty where nothing was measured). */
+struct vpSweepRow {
+  std::size_t point{0};
+  std::string array, law;
+  std::vector<std::string> values;  //!< one per axis
+  std::string status;               //!< a run status (README), "refused" or "error"
+  std::string timeToConverge, finalErrorTrue, minCriterion, minLambdaMin, predictedInitial, predictedDesired, tEnd;
+  std::string message;              //!< commas replaced by ';'
+};
+
+/*! The header of points.csv for \p spec. */
+std::string vpSweepHeader(const vpSweepSpec &spec);
+/*! The CSV line of \p row (with its '\n'). */
+std::string vpSweepRowText(const vpSweepRow &row);
+/*! Runs point-run \p run of \p plan (its point's configuration \p cfgPoint, or the refusal message
+    \p refused when that configuration was refused): runCase on the sweep's plant (no CSV, no
+    snapshot) and vpPredictCase. \p interrupt is handed to the run; a run it stops returns nullopt. */
+std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run, const vpCaseConfig *cfgPoint,
+                                        const std::string &refused, const std::atomic<bool> *interrupt = nullptr);
+
+struct vpSweepOptions {
+  std::string outDir;                      //!< created if needed
+  int jobs{1};                             //!< threads
+  bool quiet{false};                       //!< no progress line on stderr
+  std::string fingerprintText;             //!< what identifies the command (sweep + config + overrides)
+  const std::atomic<bool> *interrupt{nullptr};  //!< set by a signal handler: stop, keep the journal
+};
+
+/*! The fingerprint of a sweep command: FNV-1a 64 of the sweep file's text, the configuration's
+    text and its overrides (in order), as 16 hex digits. */
+std::string vpSweepFingerprint(const vpSweepSpec &spec, const vpCaseConfig &cfg);
+
+/*! Runs every point-run of \p plan not yet in <outDir>/points.journal.csv on opt.jobs threads,
+    appending each finished one to the journal (one complete line per write); when all are done,
+    writes <outDir>/points.csv (in point order) and <outDir>/summary.md, each through a temporary
+    file in the same folder and a rename, then removes the journal. A torn last line of the
+    journal is dropped. \return true when the sweep is complete, false when interrupted (the
+    journal is kept: rerun to resume).
+    \throw vpConfigError when the journal belongs to another sweep (other fingerprint) or is not a
+    journal; vpWriteError (casestudy/vpOutputFile.h) when a file cannot be
+    written, naming it and the OS error; vpOutputBusyError when another process writes the folder. */
+bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt);
+
+/*! The text of summary.md for the rows of a finished sweep (in point-run order). */
+std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow> &rows, std::size_t maxListed = 50);
