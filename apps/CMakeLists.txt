@@ -7,8 +7,17 @@ add_executable(vpprox_stability_map vpprox_stability_map.cpp)
 target_link_libraries(vpprox_stability_map PRIVATE casestudy CLI11::CLI11)
 vpprox_set_warnings(vpprox_stability_map)
 
-add_executable(vpprox_sweep vpprox_sweep.cpp)
+# vpprox_sweep: one machine's threads, shards, and (when CMake finds MPI) the ranks of an MPI job.
+add_executable(vpprox_sweep vpprox_sweep.cpp vpSweepMpi.cpp)
 target_link_libraries(vpprox_sweep PRIVATE casestudy CLI11::CLI11)
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(vpprox_sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vpprox_sweep PRIVATE VPPROX_HAVE_MPI)
+  message(STATUS "vpprox_sweep: MPI mode on (MPI ${MPI_CXX_VERSION})")
+else()
+  message(STATUS "vpprox_sweep: MPI not found, the MPI mode is unavailable (install libopenmpi-dev)")
+endif()
 vpprox_set_warnings(vpprox_sweep)
 
 # Example (issue 17, item 4): the proximity servo loop against vpRobot, on the simulated Panda (and

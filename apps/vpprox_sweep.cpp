@@ -1,17 +1,27 @@
-// vpprox_sweep: convergence domains and error budgets of the case study (issue 13). Runs every
+// vpprox_sweep: convergence domains and error budgets of the case study (issues 13, 18). Runs every
 // point of a sweep file (a grid or a seeded random design over configuration keys) for its
 // arrays and laws, on the Bullet Panda or the kinematic end effector, beside the stability
 // criterion predicted without simulation (eq. 18 at the initial and desired poses). Thin: options,
-// configuration, sweep file, then the engine of casestudy/vpSweep.h.
+// configuration, sweep file, then the engine of casestudy/vpSweep.h (one machine's threads, one
+// shard of a job array, or the ranks of an MPI job: the same points.csv bytes every way).
 //
 //   vpprox_sweep -c config/paper.yaml -s config/sweeps/theta.yaml -o results/sweeps/theta
-//   vpprox_sweep -c config/paper.yaml -s config/sweeps/theta.yaml -o out --jobs 2 --set control.duration_s=5
+//   mpirun -np 4 vpprox_sweep -s config/sweeps/theta.yaml -o out --jobs 2
+//   vpprox_sweep -s config/sweeps/theta.yaml -o out --shard 3/8     # writes out/shard-3-of-8/
+//   vpprox_sweep merge out                                           # out/points.csv, out/summary.md
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <regex>
+#include <sstream>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -19,67 +29,257 @@
 #include <casestudy/vpOutputFile.h>
 #include <casestudy/vpSweep.h>
 
+#include "vpSweepMpi.h"
+
+namespace fs = std::filesystem;
+
 namespace
 {
 std::atomic<bool> gInterrupt{false};
-extern "C" void onSignal(int) { gInterrupt.store(true); }
+char gSignalMessage[1024];
+std::size_t gSignalMessageLength = 0;
+extern "C" void onSignal(int)
+{
+  if (!gInterrupt.exchange(true) && gSignalMessageLength)
+    (void)!::write(2, gSignalMessage, gSignalMessageLength);  // async-signal-safe
+}
+
+struct Command {
+  std::string configPath, sweepPath;
+  std::vector<std::string> sets;
+};
+
+// Loads the configuration (with the --set values) and the sweep file; vpConfigError on bad input.
+std::pair<vpCaseConfig, vpSweepSpec> load(const Command &c)
+{
+  vpCaseConfig cfg = loadCaseConfig(c.configPath);
+  for (const std::string &s : c.sets) applyOverride(cfg, s);
+  vpSweepSpec spec = loadSweep(c.sweepPath, cfg);
+  return {cfg, spec};
+}
+
+// shard.txt of a shard folder: what merge needs to rebuild the plan and check the slices.
+std::string shardInfo(const Command &c, const std::string &fingerprint, int k, int n)
+{
+  std::ostringstream os;
+  // The paths as given, and the folder they were given in: merge loads them from there, so that
+  // summary.md names them as one run of the whole sweep would.
+  os << "vpprox_sweep shard " << k << "/" << n << "\nfingerprint " << fingerprint << "\ncwd "
+     << fs::current_path().string() << "\nconfig " << c.configPath << "\nsweep " << c.sweepPath << "\n";
+  for (const std::string &s : c.sets) os << "set " << s << "\n";
+  return os.str();
+}
+
+int merge(const std::vector<std::string> &dirs, std::string output)
+{
+  // The shard folders: given directly, or found in the given folders.
+  std::vector<fs::path> folders;
+  const std::regex name("shard-([0-9]+)-of-([0-9]+)");
+  for (const std::string &d : dirs) {
+    if (fs::exists(fs::path(d) / "shard.txt")) {
+      folders.push_back(d);
+      continue;
+    }
+    std::error_code ec;
+    bool any = false;
+    for (const fs::directory_entry &e : fs::directory_iterator(d, ec))
+      if (e.is_directory() && std::regex_match(e.path().filename().string(), name)) {
+        folders.push_back(e.path());
+        any = true;
+      }
+    if (ec || !any) {
+      std::cerr << "vpprox_sweep merge: " << d << ": no shard folder (shard-<k>-of-<n>/shard.txt) found"
+                << (ec ? " (" + ec.message() + ")" : std::string()) << "\n";
+      return 2;
+    }
+  }
+  if (output.empty()) output = fs::path(folders.front()).parent_path().string();
+  output = fs::absolute(output).string();
+  for (fs::path &f : folders) f = fs::absolute(f);
+  std::string cwd;
+  int n = 0;
+  std::string fingerprint;
+  Command cmd;
+  std::vector<std::pair<std::string, std::string>> shards;
+  std::vector<bool> seen;
+  try {
+    for (const fs::path &f : folders) {
+      std::ifstream in(f / "shard.txt");
+      std::string line, head;
+      std::getline(in, head);
+      int k = 0, nn = 0;
+      if (std::sscanf(head.c_str(), "vpprox_sweep shard %d/%d", &k, &nn) != 2 || k < 1 || k > nn)
+        throw vpConfigError((f / "shard.txt").string() + ": not a shard description");
+      Command c;
+      std::string fp;
+      while (std::getline(in, line)) {
+        if (line.rfind("fingerprint ", 0) == 0) fp = line.substr(12);
+        else if (line.rfind("cwd ", 0) == 0) cwd = line.substr(4);
+        else if (line.rfind("config ", 0) == 0) c.configPath = line.substr(7);
+        else if (line.rfind("sweep ", 0) == 0) c.sweepPath = line.substr(6);
+        else if (line.rfind("set ", 0) == 0) c.sets.push_back(line.substr(4));
+      }
+      if (n == 0) {
+        n = nn;
+        fingerprint = fp;
+        cmd = c;
+        shards.assign(static_cast<std::size_t>(n), {});
+        seen.assign(static_cast<std::size_t>(n), false);
+      } else if (nn != n || fp != fingerprint) {
+        throw vpConfigError(f.string() + ": shard of another sweep or split (" + head + ", fingerprint " + fp + "; expected " +
+                            std::to_string(n) + " shards of fingerprint " + fingerprint + ")");
+      }
+      if (seen[static_cast<std::size_t>(k - 1)]) throw vpConfigError(f.string() + ": shard " + std::to_string(k) + " given twice");
+      seen[static_cast<std::size_t>(k - 1)] = true;
+      const fs::path csv = f / "points.csv";
+      if (!fs::exists(csv)) throw vpConfigError(csv.string() + ": missing (the shard has not finished: rerun it)");
+      std::ifstream pc(csv, std::ios::binary);
+      std::ostringstream text;
+      text << pc.rdbuf();
+      shards[static_cast<std::size_t>(k - 1)] = {csv.string(), text.str()};
+    }
+    for (int k = 1; k <= n; ++k)
+      if (!seen[static_cast<std::size_t>(k - 1)])
+        throw vpConfigError("shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
+    std::error_code ec;
+    if (!cwd.empty()) fs::current_path(cwd, ec);
+    if (ec) throw vpConfigError("cannot enter '" + cwd + "', where the shards were started: " + ec.message());
+    const auto [cfg, spec] = load(cmd);
+    if (vpSweepFingerprint(spec, cfg) != fingerprint)
+      throw vpConfigError(cmd.sweepPath + " or " + cmd.configPath + " changed since the shards ran (fingerprint " +
+                          vpSweepFingerprint(spec, cfg) + ", the shards' " + fingerprint + ")");
+    vpSweepMergeShards(vpSweepPlan(cfg, spec), shards, output);
+  } catch (const vpConfigError &ex) {
+    std::cerr << "vpprox_sweep merge: " << ex.what() << "\n";
+    return 2;
+  } catch (const vpWriteError &ex) {
+    std::cerr << "vpprox_sweep merge: " << ex.what() << "\n";
+    return 3;
+  }
+  std::fprintf(stderr, "vpprox_sweep merge: %d shards -> %s/points.csv, %s/summary.md\n", n, output.c_str(), output.c_str());
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char **argv)
 {
   CLI::App app{"Sweeps of the case study of Thomas & Chaumette, RA-L 2023: one closed-loop run per point of the "
                "sweep file, array and law, beside the stability criterion of eq. (18) predicted without "
-               "simulation. Writes <dir>/points.csv and <dir>/summary.md; resumable (rerun the same command)."};
-  std::string configPath = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
-  std::string sweepPath, output;
+               "simulation. Writes <dir>/points.csv and <dir>/summary.md; resumable (rerun the same command). "
+               "Under mpirun, the point-runs are spread over the ranks."};
+  Command cmd;
+  cmd.configPath = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
+  std::string output, shard;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool quiet = false;
-  std::vector<std::string> sets;
-  app.add_option("--config,-c", configPath, "configuration file (YAML)")->capture_default_str();
-  app.add_option("--sweep,-s", sweepPath, "sweep file (YAML, e.g. config/sweeps/theta.yaml)")->required();
-  app.add_option("--output,-o", output, "output folder (points.csv, summary.md, the journal while running)")->required();
-  app.add_option("--jobs,-j", jobs, "parallel point-runs (the results do not depend on it)")
+  app.add_option("--config,-c", cmd.configPath, "configuration file (YAML)")->capture_default_str();
+  app.add_option("--sweep,-s", cmd.sweepPath, "sweep file (YAML, e.g. config/sweeps/theta.yaml)");
+  app.add_option("--output,-o", output, "output folder (points.csv, summary.md, the journal while running)");
+  app.add_option("--jobs,-j", jobs, "parallel point-runs (per MPI rank; the results do not depend on it)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  app.add_option("--set", sets, "override a configuration key for every point: --set control.duration_s=5 (repeatable)");
+  app.add_option("--set", cmd.sets, "override a configuration key for every point: --set control.duration_s=5 (repeatable)");
+  app.add_option("--shard", shard, "k/N: run only the k-th of N fixed slices of the point-runs, into <dir>/shard-k-of-N/ "
+                                   "(job arrays; then: vpprox_sweep merge <dir>)");
   app.add_flag("--quiet,-q", quiet, "no progress line on stderr");
+  std::vector<std::string> mergeDirs;
+  std::string mergeOutput;
+  CLI::App *mergeCmd = app.add_subcommand("merge", "merge the finished shards of a sweep into points.csv and summary.md "
+                                                   "(the same bytes as one run)");
+  mergeCmd->add_option("dirs", mergeDirs, "folders holding shard-<k>-of-<N>/ (or the shard folders themselves)")->required();
+  mergeCmd->add_option("--output,-o", mergeOutput, "where to write (default: the folder holding the shards)");
   app.footer("Exit codes: 0 done; 2 bad option, configuration, sweep file or journal of another sweep (nothing "
-             "written); 3 a file could not be written (the message names it); 130 interrupted (SIGINT, SIGTERM: "
-             "finished point-runs are kept in <dir>/points.journal.csv, rerun the same command to resume).");
+             "written); 3 a file could not be written (the message names it); 130 interrupted (SIGINT, SIGTERM, or "
+             "an MPI rank lost: finished point-runs are kept in <dir>/points.journal.csv, rerun the same command, "
+             "with or without mpirun, to resume).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (*mergeCmd) return merge(mergeDirs, mergeOutput);
+  if (cmd.sweepPath.empty() || output.empty()) {
+    std::cerr << "vpprox_sweep: give --sweep and --output (see --help)\n";
+    return 2;
+  }
+  int shardK = 0, shardN = 0;
+  if (!shard.empty()) {
+    char tail = 0;
+    if (std::sscanf(shard.c_str(), "%d/%d%c", &shardK, &shardN, &tail) != 2 || shardN < 1 || shardK < 1 || shardK > shardN ||
+        shardN > 100000) {
+      std::cerr << "vpprox_sweep: --shard '" << shard << "': allowed: k/N with 1 <= k <= N <= 100000\n";
+      return 2;
+    }
+  }
+  const bool mpi = vpSweepLaunchedByMpi();
+  if (mpi && !vpSweepHasMpi()) {
+    std::cerr << "vpprox_sweep: started by mpirun, but this build has no MPI mode (MPI was not found when it was "
+                 "configured: install libopenmpi-dev and reconfigure); run it without mpirun\n";
+    return 2;
+  }
+  if (mpi && shardN) {
+    std::cerr << "vpprox_sweep: --shard and mpirun are two ways of splitting a sweep: use one\n";
+    return 2;
+  }
 
   vpCaseConfig cfg;
   vpSweepSpec spec;
   try {
-    cfg = loadCaseConfig(configPath);
-    for (const std::string &s : sets) applyOverride(cfg, s);
-    spec = loadSweep(sweepPath, cfg);
+    std::tie(cfg, spec) = load(cmd);
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_sweep: " << ex.what() << "\n";
     return 2;
   }
   const vpSweepPlan plan(cfg, spec);
   vpSweepOptions opt;
-  opt.outDir = output;
+  opt.outDir = shardN ? (fs::path(output) / ("shard-" + std::to_string(shardK) + "-of-" + std::to_string(shardN))).string()
+                      : output;
   opt.jobs = jobs;
   opt.quiet = quiet;
   opt.fingerprintText = vpSweepFingerprint(spec, cfg);
   opt.interrupt = &gInterrupt;
+  const std::string journal = (fs::path(opt.outDir) / "points.journal.csv").string();
+  gSignalMessageLength = static_cast<std::size_t>(std::snprintf(
+      gSignalMessage, sizeof(gSignalMessage),
+      "\nvpprox_sweep: stopping on a signal; the finished point-runs are kept in %s: rerun the same command (with or "
+      "without mpirun) to resume\n",
+      journal.c_str()));
+  gSignalMessageLength = std::min(gSignalMessageLength, sizeof(gSignalMessage) - 1);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  if (mpi) return vpSweepRunMpi(plan, opt);
+
+  const auto [begin, end] = shardN ? vpSweepShardRange(plan.runs(), shardK, shardN)
+                                   : std::pair<std::size_t, std::size_t>(0, plan.runs());
   if (!quiet)
-    std::fprintf(stderr, "vpprox_sweep: %zu points x %zu arrays x %zu laws = %zu point-runs on the %s plant, %d jobs\n",
-                 plan.points(), spec.arrays.size(), spec.laws.size(), plan.runs(), toString(spec.plant), jobs);
+    std::fprintf(stderr, "vpprox_sweep: %zu points x %zu arrays x %zu laws = %zu point-runs on the %s plant, %d jobs%s\n",
+                 plan.points(), spec.arrays.size(), spec.laws.size(), plan.runs(), toString(spec.plant), jobs,
+                 shardN ? (", shard " + shard + ": point-runs " + std::to_string(begin) + " to " + std::to_string(end)).c_str()
+                        : "");
   try {
-    if (!runSweep(plan, opt)) {
-      std::cerr << "vpprox_sweep: interrupted; the finished point-runs are in " << output
-                << "/points.journal.csv: rerun the same command to resume\n";
-      return 130;
+    if (!shardN) {
+      if (!runSweep(plan, opt)) {
+        std::cerr << "vpprox_sweep: interrupted; the finished point-runs are in " << journal
+                  << ": rerun the same command to resume\n";
+        return 130;
+      }
+    } else {
+      vpSweepSession session(plan, opt, begin, end);
+      std::size_t i = 0;
+      const std::vector<std::size_t> &pending = session.pending();
+      const bool ran = vpSweepRunPool(
+          plan, jobs, [&]() -> std::optional<std::size_t> { return i < pending.size() ? std::optional<std::size_t>(pending[i++]) : std::nullopt; },
+          [&](std::size_t run, const std::string &line) { session.record(run, line); }, opt.interrupt);
+      if (!ran || !session.complete()) {
+        session.keep();
+        std::cerr << "vpprox_sweep: interrupted; rerun the same command to resume\n";
+        return 130;
+      }
+      session.finish(false);
+      vpAtomicFile info((fs::path(opt.outDir) / "shard.txt").string());
+      info.write(shardInfo(cmd, opt.fingerprintText, shardK, shardN));
+      info.commit();
     }
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_sweep: " << ex.what() << "\n";
@@ -88,6 +288,6 @@ int main(int argc, char **argv)
     std::cerr << "vpprox_sweep: " << ex.what() << "\n";
     return 3;
   }
-  if (!quiet) std::fprintf(stderr, "vpprox_sweep: wrote %s/points.csv and %s/summary.md\n", output.c_str(), output.c_str());
+  if (!quiet) std::fprintf(stderr, "vpprox_sweep: wrote %s/points.csv%s\n", opt.outDir.c_str(), shardN ? "" : " and summary.md");
   return 0;
 }

@@ -30,3 +30,13 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME scripts_plot_results COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_plot_results.py)
   set_tests_properties(scripts_plot_results PROPERTIES TIMEOUT 600)
 endif()
+# vpprox_sweep beyond one machine (issue 18): mpirun -np 1, 2, 3 and three merged shards give the
+# --jobs 1 bytes; a rank killed mid-sweep keeps the finished point-runs and the rerun resumes them.
+# Not in the sanitizer build: Open MPI is not instrumented (its transport's allocations would be
+# reported, not ours); the engine's paths under MPI are those of the thread pool, which test_sweep
+# runs under the sanitizers.
+if(NOT VPPROX_SANITIZE)
+  add_test(NAME sweep_mpi COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep_mpi.sh $<TARGET_FILE:vpprox_sweep>
+                                  ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -567,19 +567,34 @@ std::string vpSweepFingerprint(const vpSweepSpec &spec, const vpCaseConfig &cfg)
   return hex16(h);
 }
 
-bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt)
-{
-  const vpSweepSpec &s = plan.spec();
-  const fs::path dir(opt.outDir);
-  const fs::path journalPath = dir / kJournalName;
-  const std::string header = vpSweepHeader(s);
-  const std::string magic = std::string(kJournalMagic) + opt.fingerprintText + "\n";
-  const std::size_t R = plan.runs();
+// ---- the output folder of a sweep: lock, journal, what is done ----
 
-  // 1. An existing journal: checked before anything is written (a journal of another sweep is
-  //    refused and left as it is), then read again under the folder's lock, its torn last line
-  //    dropped.
-  auto readJournal = [&]() -> JournalState {
+struct vpSweepSession::Impl {
+  const vpSweepPlan &plan;
+  vpSweepOptions opt;
+  std::size_t begin, end;
+  fs::path dir, journalPath;
+  std::string header, magic;
+  std::unique_ptr<vpOutputLock> lock;
+  Journal journal;
+  std::vector<std::string> lines;  // by run index; empty: not done
+  std::vector<std::size_t> pending;
+  std::size_t nDone{0}, sessionDone{0};
+  std::mutex ioMutex;
+  std::chrono::steady_clock::time_point t0, lastPrint;
+  bool tty{false};
+
+  Impl(const vpSweepPlan &p, const vpSweepOptions &o, std::size_t b, std::size_t e)
+    : plan(p), opt(o), begin(b), end(e), dir(o.outDir), journalPath(dir / kJournalName), header(vpSweepHeader(p.spec())),
+      magic(std::string(kJournalMagic) + o.fingerprintText + "\n")
+  {
+  }
+
+  // An existing journal: checked before anything is written (a journal of another sweep is
+  // refused and left as it is), then read again under the folder's lock.
+  JournalState readJournal() const
+  {
+    const std::size_t R = plan.runs();
     JournalState js;
     js.lines.assign(R, std::string());
     std::error_code ec;
@@ -599,8 +614,8 @@ bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt)
                           "output folder (-o)");
     std::size_t pos = 0, lineNo = 0;
     while (pos < complete) {
-      const std::size_t end = text.find('\n', pos);
-      const std::string line = text.substr(pos, end - pos);
+      const std::size_t eol = text.find('\n', pos);
+      const std::string line = text.substr(pos, eol - pos);
       ++lineNo;
       const std::string where = journalPath.string() + ":" + std::to_string(lineNo);
       if (lineNo == 1) {
@@ -616,69 +631,26 @@ bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt)
           throw vpConfigError(where + ": journal header differs from this sweep's; allowed: remove the file");
       } else {
         std::size_t run = 0;
-        if (!parseRow(plan, line, run))
+        if (!parseRow(plan, line, run) || run < begin || run >= end)
           throw vpConfigError(where + ": not a point-run of this sweep; allowed: remove the journal to start again");
         if (js.lines[run].empty()) {
           js.lines[run] = line + "\n";
           ++js.done;
         }
       }
-      pos = end + 1;
+      pos = eol + 1;
     }
     js.headerComplete = lineNo >= 2;
     return js;
-  };
-  readJournal();  // throws before anything is written
-
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw vpWriteError("cannot create the folder '" + dir.string() + "': " + ec.message(), ec.value());
-  const vpOutputLock folderLock(dir.string());  // one sweep writes a folder at a time
-  JournalState js = readJournal();
-  std::vector<std::string> &lines = js.lines;
-  std::size_t nDone = js.done;
-  std::vector<char> done(R, 0);
-  for (std::size_t r = 0; r < R; ++r) done[r] = !lines[r].empty();
-  const bool fresh = !js.headerComplete;  // no complete header yet: written again from the start
-  if (js.exists && (fresh || js.complete < js.size)) {
-    fs::resize_file(journalPath, fresh ? 0 : js.complete, ec);
-    if (ec) throw vpWriteError("cannot write '" + journalPath.string() + "' (truncate): " + ec.message(), ec.value());
   }
 
-  Journal journal;
-  journal.open(journalPath);
-  if (fresh) journal.append(magic + header);
-
-  // 2. The remaining point-runs on a pool of threads. A point's configuration is built once, by
-  //    the first of its runs to start, and dropped after its last.
-  std::vector<std::size_t> pending;
-  for (std::size_t r = 0; r < R; ++r)
-    if (!done[r]) pending.push_back(r);
-  const std::size_t perPoint = s.arrays.size() * s.laws.size();
-  struct Slot {
-    std::once_flag once;
-    std::optional<vpCaseConfig> cfg;
-    std::string refused;
-    std::size_t remaining{0};
-  };
-  std::map<std::size_t, std::shared_ptr<Slot>> slots;
-  std::map<std::size_t, std::size_t> remainingOf;
-  for (std::size_t r : pending) ++remainingOf[r / perPoint];
-  std::mutex slotMutex, ioMutex;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  bool interrupted = false;
-  std::exception_ptr writeError;
-  std::size_t sessionDone = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto lastPrint = t0 - std::chrono::hours(1);
-  const bool tty = ::isatty(2) != 0;
-
-  auto progress = [&](bool final) {
+  void progress(bool final)
+  {
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - lastPrint).count();
     if (opt.quiet || (!final && since < (tty ? 0.25 : 5.0))) return;
     lastPrint = now;
+    const std::size_t R = end - begin;
     const double el = std::chrono::duration<double>(now - t0).count();
     const double rate = el > 0 ? static_cast<double>(sessionDone) / el : 0.0;
     const double left = rate > 0 ? static_cast<double>(R - nDone) / rate : NAN;
@@ -686,23 +658,124 @@ bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt)
                  R, R ? 100.0 * static_cast<double>(nDone) / static_cast<double>(R) : 100.0, rate, duration(left).c_str(),
                  tty ? (final ? "\033[K\n" : "\033[K") : "\n");
     std::fflush(stderr);
-  };
+  }
+};
 
+vpSweepSession::vpSweepSession(const vpSweepPlan &plan, const vpSweepOptions &opt, std::size_t begin, std::size_t end)
+  : m(std::make_unique<Impl>(plan, opt, begin, std::min(end, plan.runs())))
+{
+  Impl &I = *m;
+  I.readJournal();  // throws before anything is written
+  std::error_code ec;
+  fs::create_directories(I.dir, ec);
+  if (ec) throw vpWriteError("cannot create the folder '" + I.dir.string() + "': " + ec.message(), ec.value());
+  I.lock = std::make_unique<vpOutputLock>(I.dir.string());  // one sweep writes a folder at a time
+  JournalState js = I.readJournal();
+  I.lines = std::move(js.lines);
+  I.nDone = js.done;
+  const bool fresh = !js.headerComplete;  // no complete header yet: written again from the start
+  if (js.exists && (fresh || js.complete < js.size)) {  // a torn last line is dropped
+    fs::resize_file(I.journalPath, fresh ? 0 : js.complete, ec);
+    if (ec) throw vpWriteError("cannot write '" + I.journalPath.string() + "' (truncate): " + ec.message(), ec.value());
+  }
+  I.journal.open(I.journalPath);
+  if (fresh) I.journal.append(I.magic + I.header);
+  for (std::size_t r = I.begin; r < I.end; ++r)
+    if (I.lines[r].empty()) I.pending.push_back(r);
+  I.t0 = std::chrono::steady_clock::now();
+  I.lastPrint = I.t0 - std::chrono::hours(1);
+  I.tty = ::isatty(2) != 0;
+}
+
+vpSweepSession::~vpSweepSession() = default;
+
+const std::vector<std::size_t> &vpSweepSession::pending() const { return m->pending; }
+std::size_t vpSweepSession::done() const { return m->nDone; }
+bool vpSweepSession::complete() const { return m->nDone == m->end - m->begin; }
+
+void vpSweepSession::record(std::size_t run, const std::string &line)
+{
+  Impl &I = *m;
+  std::lock_guard<std::mutex> lock(I.ioMutex);
+  if (run < I.begin || run >= I.end || !I.lines[run].empty()) return;  // not ours, or already there
+  I.journal.append(line);
+  I.lines[run] = line;
+  ++I.nDone;
+  ++I.sessionDone;
+  I.progress(false);
+}
+
+bool vpSweepSession::recordLine(const std::string &line)
+{
+  std::size_t run = 0;
+  if (line.empty() || line.back() != '\n' || !parseRow(m->plan, line.substr(0, line.size() - 1), run)) return false;
+  record(run, line);
+  return true;
+}
+
+void vpSweepSession::finish(bool withSummary)
+{
+  Impl &I = *m;
+  if (!I.pending.empty()) I.progress(true);
+  std::string csv = I.header;
+  std::vector<vpSweepRow> rows;
+  rows.reserve(I.end - I.begin);
+  for (std::size_t r = I.begin; r < I.end; ++r) {
+    csv += I.lines[r];
+    std::size_t run = 0;
+    rows.push_back(*parseRow(I.plan, I.lines[r].substr(0, I.lines[r].size() - 1), run));
+  }
+  writeFileAtomic(I.dir / "points.csv", csv);
+  if (withSummary) writeFileAtomic(I.dir / "summary.md", vpSweepSummary(I.plan, rows));
+  I.journal.close();
+  if (::unlink(I.journalPath.c_str()) != 0) {
+    const int err = errno;
+    throw vpWriteError("cannot remove '" + I.journalPath.string() + "': " + osError(err), err);
+  }
+}
+
+void vpSweepSession::keep()
+{
+  if (!m->pending.empty()) m->progress(true);
+  m->journal.close();
+}
+
+// ---- point-runs on a pool of threads ----
+
+bool vpSweepRunPool(const vpSweepPlan &plan, int jobs, const std::function<std::optional<std::size_t>()> &next,
+                    const std::function<void(std::size_t, const std::string &)> &done, const std::atomic<bool> *interrupt)
+{
+  // A point's configuration is built once, by the first of its runs to start, and shared by its
+  // runs (the runs are handed out in increasing order, so the oldest points are dropped first
+  // when the cache is full; a dropped one is rebuilt if needed: same configuration).
+  struct Slot {
+    std::once_flag once;
+    std::optional<vpCaseConfig> cfg;
+    std::string refused;
+  };
+  const std::size_t perPoint = plan.spec().arrays.size() * plan.spec().laws.size();
+  const std::size_t nThreads = static_cast<std::size_t>(std::max(1, jobs));
+  std::map<std::size_t, std::shared_ptr<Slot>> slots;
+  std::mutex slotMutex, nextMutex;
+  std::atomic<bool> stop{false}, interrupted{false};
+  std::exception_ptr error;
   auto worker = [&] {
     for (;;) {
-      if (stop.load() || (opt.interrupt && opt.interrupt->load())) return;
-      const std::size_t i = next++;
-      if (i >= pending.size()) return;
-      const std::size_t run = pending[i], p = run / perPoint;
+      if (stop.load() || (interrupt && interrupt->load())) return;
+      std::optional<std::size_t> run;
+      {
+        std::lock_guard<std::mutex> lock(nextMutex);
+        run = next();
+      }
+      if (!run) return;
+      const std::size_t p = *run / perPoint;
       std::shared_ptr<Slot> slot;
       {
         std::lock_guard<std::mutex> lock(slotMutex);
         std::shared_ptr<Slot> &sl = slots[p];
-        if (!sl) {
-          sl = std::make_shared<Slot>();
-          sl->remaining = remainingOf[p];
-        }
+        if (!sl) sl = std::make_shared<Slot>();
         slot = sl;
+        while (slots.size() > 4 * nThreads) slots.erase(slots.begin());
       }
       std::call_once(slot->once, [&] {
         try {
@@ -711,62 +784,89 @@ bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt)
           slot->refused = e.what();
         }
       });
-      const std::optional<vpSweepRow> row =
-          vpSweepRunOne(plan, run, slot->cfg ? &*slot->cfg : nullptr, slot->refused, opt.interrupt);
-      {
-        std::lock_guard<std::mutex> lock(slotMutex);
-        if (--slot->remaining == 0) slots.erase(p);
-      }
-      std::lock_guard<std::mutex> lock(ioMutex);
+      const std::optional<vpSweepRow> row = vpSweepRunOne(plan, *run, slot->cfg ? &*slot->cfg : nullptr, slot->refused, interrupt);
       if (!row) {
         interrupted = true;
         continue;
       }
-      const std::string text = vpSweepRowText(*row);
       try {
-        journal.append(text);
-      } catch (const vpWriteError &) {
-        if (!writeError) writeError = std::current_exception();
+        done(*run, vpSweepRowText(*row));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(slotMutex);
+        if (!error) error = std::current_exception();
         stop = true;
         return;
       }
-      lines[run] = text;
-      done[run] = 1;
-      ++nDone;
-      ++sessionDone;
-      progress(false);
     }
   };
   std::vector<std::thread> pool;
-  const std::size_t nThreads = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, opt.jobs)), pending.size()));
-  if (!pending.empty())
-    for (std::size_t k = 0; k < nThreads; ++k) pool.emplace_back(worker);
+  for (std::size_t k = 0; k < nThreads; ++k) pool.emplace_back(worker);
   for (std::thread &t : pool) t.join();
-  if (!pending.empty()) progress(true);
-  if (writeError) std::rethrow_exception(writeError);
-  if (interrupted || nDone < R) {
-    journal.close();
-    return false;
-  }
+  if (error) std::rethrow_exception(error);
+  return !interrupted.load() && !(interrupt && interrupt->load());
+}
 
-  // 3. Every point-run is done: points.csv in point order, summary.md, then the journal goes.
+std::pair<std::size_t, std::size_t> vpSweepShardRange(std::size_t runs, int k, int n)
+{
+  const std::size_t K = static_cast<std::size_t>(k), N = static_cast<std::size_t>(n);
+  return {runs * (K - 1) / N, runs * K / N};
+}
+
+void vpSweepMergeShards(const vpSweepPlan &plan, const std::vector<std::pair<std::string, std::string>> &shards,
+                        const std::string &outDir)
+{
+  const std::string header = vpSweepHeader(plan.spec());
+  const int n = static_cast<int>(shards.size());
   std::string csv = header;
   std::vector<vpSweepRow> rows;
-  rows.reserve(R);
-  for (std::size_t r = 0; r < R; ++r) {
-    csv += lines[r];
-    std::size_t run = 0;
-    rows.push_back(*parseRow(plan, lines[r].substr(0, lines[r].size() - 1), run));
+  rows.reserve(plan.runs());
+  for (int k = 1; k <= n; ++k) {
+    const std::string &name = shards[static_cast<std::size_t>(k - 1)].first;
+    const std::string &text = shards[static_cast<std::size_t>(k - 1)].second;
+    const auto [begin, end] = vpSweepShardRange(plan.runs(), k, n);
+    if (text.compare(0, header.size(), header) != 0)
+      throw vpConfigError(name + ": not a points.csv of this sweep (its header differs)");
+    std::size_t pos = header.size(), expect = begin;
+    while (pos < text.size()) {
+      const std::size_t eol = text.find('\n', pos);
+      if (eol == std::string::npos) throw vpConfigError(name + ": its last line is incomplete");
+      std::size_t run = 0;
+      const std::optional<vpSweepRow> row = parseRow(plan, text.substr(pos, eol - pos), run);
+      if (!row || run != expect)
+        throw vpConfigError(name + ": line " + std::to_string(rows.size() + 2 - begin) + " is not point-run " +
+                            std::to_string(expect) + " of shard " + std::to_string(k) + "/" + std::to_string(n));
+      rows.push_back(*row);
+      ++expect;
+      pos = eol + 1;
+    }
+    if (expect != end)
+      throw vpConfigError(name + ": " + std::to_string(expect - begin) + " point-runs, shard " + std::to_string(k) + "/" +
+                          std::to_string(n) + " has " + std::to_string(end - begin));
+    csv += text.substr(header.size());
   }
+  const fs::path dir(outDir);
+  const vpOutputLock lock(dir.string());
   writeFileAtomic(dir / "points.csv", csv);
   writeFileAtomic(dir / "summary.md", vpSweepSummary(plan, rows));
-  journal.close();
-  if (::unlink(journalPath.c_str()) != 0) {
-    const int err = errno;
-    throw vpWriteError("cannot remove '" + journalPath.string() + "': " + osError(err), err);
+}
+
+bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt)
+{
+  vpSweepSession session(plan, opt);
+  const std::vector<std::size_t> &pending = session.pending();
+  std::size_t i = 0;
+  const bool ran = vpSweepRunPool(
+      plan, static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, opt.jobs)), std::max<std::size_t>(1, pending.size()))),
+      [&]() -> std::optional<std::size_t> { return i < pending.size() ? std::optional<std::size_t>(pending[i++]) : std::nullopt; },
+      [&](std::size_t run, const std::string &line) { session.record(run, line); }, opt.interrupt);
+  if (!ran || !session.complete()) {
+    session.keep();
+    return false;
   }
+  session.finish(true);
   return true;
 }
+
 
 // ------------------------------------------------------------------------------------------
 // summary.md

@@ -38,6 +38,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -160,6 +162,66 @@ std::string vpSweepFingerprint(const vpSweepSpec &spec, const vpCaseConfig &cfg)
     journal; vpWriteError (casestudy/vpOutputFile.h) when a file cannot be
     written, naming it and the OS error; vpOutputBusyError when another process writes the folder. */
 bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt);
+
+/*!
+  \class vpSweepSession
+  \brief The output folder of a sweep (or of one shard of it: the point-runs [begin, end)): its
+  lock, its journal, and which point-runs are done. runSweep, the MPI coordinator and the shards
+  of vpprox_sweep all write through it, so that every way of running a sweep gives the same bytes.
+*/
+class vpSweepSession
+{
+public:
+  /*! Checks an existing journal (before anything is written), creates and locks opt.outDir, reads
+      the journal (its torn last line dropped) and lists the point-runs of [begin, end) still to do.
+      \throw vpConfigError (a journal of another sweep, or not a journal), vpWriteError,
+      vpOutputBusyError. */
+  vpSweepSession(const vpSweepPlan &plan, const vpSweepOptions &opt, std::size_t begin = 0,
+                 std::size_t end = static_cast<std::size_t>(-1));
+  ~vpSweepSession();
+  vpSweepSession(const vpSweepSession &) = delete;
+  vpSweepSession &operator=(const vpSweepSession &) = delete;
+
+  /*! The point-runs still to do, in increasing order. */
+  const std::vector<std::size_t> &pending() const;
+  std::size_t done() const;
+  bool complete() const;
+  /*! Appends the finished point-run \p run (its points.csv line, with '\n') to the journal and
+      prints the progress line; thread-safe; a run outside the range or already done is ignored.
+      \throw vpWriteError. */
+  void record(std::size_t run, const std::string &line);
+  /*! The same from the line alone (its run is parsed from it); false when it is not a line of
+      this sweep. */
+  bool recordLine(const std::string &line);
+  /*! Every point-run is done: writes points.csv (the range, in order) and, with \p withSummary,
+      summary.md, each whole or not at all, then removes the journal. */
+  void finish(bool withSummary);
+  /*! Stops without finishing: the journal is kept (rerun to resume). */
+  void keep();
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> m;
+};
+
+/*! Runs, on \p jobs threads, the point-runs that \p next hands out (called under a lock; nullopt:
+    no more), giving each finished one's points.csv line to \p done (from any thread). A point's
+    configuration is built once for its runs. \return false when \p interrupt stopped a run.
+    Rethrows the first exception of \p done. */
+bool vpSweepRunPool(const vpSweepPlan &plan, int jobs, const std::function<std::optional<std::size_t>()> &next,
+                    const std::function<void(std::size_t, const std::string &)> &done,
+                    const std::atomic<bool> *interrupt = nullptr);
+
+/*! The point-runs [begin, end) of shard \p k of \p n (1 <= k <= n) of a sweep of \p runs point-runs:
+    fixed contiguous slices, so that the shards' points.csv files concatenate into the sweep's. */
+std::pair<std::size_t, std::size_t> vpSweepShardRange(std::size_t runs, int k, int n);
+
+/*! Writes <outDir>/points.csv and <outDir>/summary.md from the points.csv files of the \p n shards
+    of \p plan, given as (name for messages, text) for k = 1..n in order: the same bytes as one
+    run of the whole sweep. \throw vpConfigError when a shard is not its slice of this sweep
+    (header, rows, count), vpWriteError. */
+void vpSweepMergeShards(const vpSweepPlan &plan, const std::vector<std::pair<std::string, std::string>> &shards,
+                        const std::string &outDir);
 
 /*! The text of summary.md for the rows of a finished sweep (in point-run order). */
 std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow> &rows, std::size_t maxListed = 50);
