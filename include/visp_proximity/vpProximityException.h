@@ -25,7 +25,8 @@ public:
     badParameter,          //!< a gain, distance or extrinsic parameter out of range or not finite
     noIntersection,        //!< a sensor ray does not hit the plane
     axisNotUnit,           //!< a sensor axis n_S is not a unit vector
-    noFacingPlane          //!< the sensor axes cannot all face one plane (0 in the convex hull of the axes)
+    noFacingPlane,         //!< the sensor axes cannot all face one plane (0 in the convex hull of the axes)
+    nonFinite              //!< a computed quantity (l, e, the velocity) is not finite although its inputs are: overflow
   };
   vpProximityException(int errorCode, const std::string &msg) : vpException(errorCode, msg) {}
 };

@@ -1,6 +1,8 @@
 // The two plants of the case-study closed loop: see vpCasePlant.h.
 #include <casestudy/vpCasePlant.h>
 
+#include <cmath>
+
 #include <visp_proximity/sim/vpSimKinematicEndEffector.h>
 
 #include <casestudy/vpCaseScene.h>
@@ -96,11 +98,14 @@ public:
   const vpSimSensorPlatform &platform() const override { return m_ee; }
   bool hasJoints() const override { return false; }
   void getJoints(vpColVector &) const override {}
-  std::optional<vpCaseStop> run(const vpColVector *v, int nSteps, bool) override
+  std::optional<vpCaseStop> run(const vpColVector *v, int nSteps, bool checkFaults) override
   {
     m_ee.setVelocity(v ? *v : m_zero);
     for (int s = 0; s < nSteps; ++s) {
       m_ee.step();
+      if (checkFaults && !finitePose())  // a finite twist whose exponential overflows (no saturation here)
+        return vpCaseStop{vpRunStatus::NonFinite, "pose of F_E not finite (the commanded twist's exponential "
+                                                  "overflowed) at t = " + std::to_string(m_ee.getTime()) + " s"};
       m_sensors.update(m_ee);
     }
     return std::nullopt;
@@ -108,7 +113,16 @@ public:
   void fillSnapshot(vpSceneSnapshot &snap) const override { m_ee.fillSnapshot(snap); }
 
 private:
+  bool finitePose()
+  {
+    m_ee.get_fMe(m_fMe);
+    for (unsigned r = 0; r < 3; ++r)
+      for (unsigned c = 0; c < 4; ++c)
+        if (!std::isfinite(m_fMe[r][c])) return false;
+    return true;
+  }
   vpSimKinematicEndEffector m_ee;
+  vpHomogeneousMatrix m_fMe;
   vpColVector m_zero;
 };
 }  // namespace

@@ -88,6 +88,13 @@ struct vpClosedLoop::Impl {
     plant->sensors().fillSnapshot(snap);  // the rays of the last scan
   }
   std::string at(double t) const { return " at t = " + std::to_string(t) + " s"; }
+  // The convergence rule (README): every |e_true_i| below the threshold at every sample from
+  // t - hold to t, i.e. the last sample above it is at least hold + T before t. One rule for the
+  // early end (stop.end_on_convergence) and for the status at the end of the duration.
+  bool heldBelow(double t) const
+  {
+    return t - lastAbove >= cfg.stop.convergence_hold_s + cfg.control.period_s - 1e-9;
+  }
   bool controlStep();
 };
 
@@ -311,7 +318,7 @@ bool vpClosedLoop::Impl::controlStep()
                                     std::to_string(cfg.stop.divergence_factor) + " |e(0)|" + at(t));
     return false;
   }
-  if (cfg.stop.end_on_convergence && t - lastAbove >= cfg.stop.convergence_hold_s + 1e-9) return false;
+  if (cfg.stop.end_on_convergence && heldBelow(t)) return false;
   if (k == nControl - 1) return false;  // the last row is logged; no command after it
 
   // 8. The velocity of F_E in F_E, held by the plant for one control period.
@@ -329,7 +336,7 @@ vpRunResult vpClosedLoop::finish()
   I.plant->run(nullptr, I.physicsPerControl, false);
   vpRunResult &res = I.res;
   if (!I.stopped) {
-    const bool held = res.steps > 0 && res.tEnd - I.lastAbove >= I.cfg.stop.convergence_hold_s - 1e-9;
+    const bool held = res.steps > 0 && I.heldBelow(res.tEnd);
     res.status = held ? vpRunStatus::Converged : vpRunStatus::NotConverged;
     res.message = held ? "noise-free task error below threshold for the last hold time" : "duration elapsed";
   }

@@ -37,6 +37,11 @@ void throwIfError(vpProximityKernel::Status st, const char *where, const vpProxi
     break;
   }
   case Status::Singular:
+    if (!std::isfinite(l) || !std::isfinite(l_scale)) {  // |l| >= eps fails for a NaN too: not a small l
+      code = vpProximityException::nonFinite;
+      os << "l (eq. 21) = " << l << " (l_scale = " << l_scale << ") is not finite: overflow of the readings";
+      break;
+    }
     code = vpProximityException::degenerateGeometry;
     os << "interaction matrix singular: l (eq. 21) = " << l << ", |l| must be >= "
        << vpProximityKernel::kMinRelativeL << " * l_scale = " << vpProximityKernel::kMinRelativeL * l_scale;

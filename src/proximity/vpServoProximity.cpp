@@ -152,8 +152,8 @@ void vpServoProximity::computeControlLaw(const vpColVector &delta, const vpColVe
   if (!vk.allFinite()) {
     std::ostringstream os;
     os << "vpServoProximity::computeControlLaw: velocity not finite (lambda = " << m_lambdaValue << ", l = " << m_step.l
-       << "): degenerate input";
-    throw vpProximityException(vpProximityException::degenerateGeometry, os.str());
+       << "): overflow of the inputs";
+    throw vpProximityException(vpProximityException::nonFinite, os.str());
   }
   if (v.size() != 6)
     v.resize(6, false);
@@ -285,8 +285,8 @@ void vpServoProximity::computeJointControlLaw(const vpColVector &delta, const vp
   const vpProximity::VecQ qk = -m_lambdaValue * j.Jinv.lazyProduct(m_step.e);
   if (!qk.allFinite() || !j.P.allFinite()) {
     std::ostringstream os;
-    os << where << ": joint velocity not finite (lambda = " << m_lambdaValue << "): degenerate input";
-    throw vpProximityException(vpProximityException::degenerateGeometry, os.str());
+    os << where << ": joint velocity not finite (lambda = " << m_lambdaValue << "): overflow of the inputs";
+    throw vpProximityException(vpProximityException::nonFinite, os.str());
   }
   j.stepped = true;
   writeQ(qk, qdot);

@@ -16,6 +16,10 @@ target_compile_definitions(test_output_safety PRIVATE VPPROX_CASE_EXE="$<TARGET_
 add_dependencies(test_output_safety vpprox_case vpprox_stability_map)
 # The four readings of the normal error (issue 12).
 vpprox_add_gtest(test_casestudy_normal_estimate TIMEOUT 60 SOURCES testNormalEstimate.cpp LIBS casestudy)
+# The closed loop on both plants (issue 13.1) and the runner's values (issue 14.2-4): each case
+# runs up to 32 runs of 10 simulated s (~0.15 s of CPU each on the Panda).
+vpprox_add_gtest(test_casestudy_closed_loop TIMEOUT 300 SOURCES test_closed_loop.cpp LIBS casestudy)
+vpprox_add_gtest(test_casestudy_runner_values TIMEOUT 300 SOURCES test_runner_values.cpp LIBS casestudy)
 # Sweeps (issue 13 items 2, 3, 5): the sweep file's rules, --jobs, resume, against vpprox_case and
 # vpprox_stability_map; the executables run as child processes (short kinematic runs, 2 s Bullet runs).
 vpprox_add_gtest(test_sweep TIMEOUT 120 SOURCES test_sweep.cpp LIBS casestudy)

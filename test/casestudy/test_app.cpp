@@ -11,6 +11,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <visp_proximity/sim/vpSceneRenderer.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -139,9 +141,9 @@ TEST(CaseApp, BadOptionsFail)
   EXPECT_FALSE(fs::exists(dir / "o")) << "nothing written";
 }
 
-// Issue 4.6 + 6.3: a short headless run with snapshots; the final image differs from the initial
-// one because the robot moved (in 1 s, |e| falls to exp(-0.8) = 45% of e(0): the arm moves by
-// ~0.2 m, tens of pixels at the renderer's scale).
+// Issue 4.6 + 6.3: a short headless run with snapshots; the final image shows the robot where the
+// CSV says it ended (in 1 s, |e| falls to exp(-0.8) = 45% of e(0): the array moves by ~0.2 m, tens
+// of pixels at the renderer's scale).
 TEST(CaseApp, ShortRenderedRun)
 {
   const TempDir dir("render");
@@ -174,11 +176,40 @@ TEST(CaseApp, ShortRenderedRun)
   cv::extractChannel(a, grey, 0);
   cv::minMaxLoc(grey, &mn, &mx);
   EXPECT_LT(mn, mx);
-  cv::Mat diff;
-  cv::absdiff(a, b, diff);
-  cv::Mat anyDiff;
-  cv::transform(diff, anyDiff, cv::Matx13f(1.f, 1.f, 1.f));
-  EXPECT_GT(cv::countNonZero(anyDiff), 0) << "the robot moved: the final image must differ from the initial one";
+  // The robot moved in the images, not only the time stamp: the array (F_E, inside its 5 cm body)
+  // projects, in the app's default view, at the first row's p_* in the initial image and at the
+  // last row's in the final one; the pixels around both points change between the two images, and
+  // many pixels change outside the top-right text (time stamp, hit count). Catches a final
+  // snapshot of the initial scene with only the time updated.
+  const Table c = readTable(out / "case1-minimal-classical.csv");
+  ASSERT_EQ(c.rows.size(), 101u);
+  const vpSceneRenderer renderer;
+  auto at = [&](std::size_t row) {
+    return renderer.project({std::stod(c.get(row, "p_x")), std::stod(c.get(row, "p_y")), std::stod(c.get(row, "p_z"))});
+  };
+  const auto p0 = at(0), p1 = at(c.rows.size() - 1);
+  ASSERT_TRUE(p0.has_value() && p1.has_value());
+  EXPECT_GT(std::hypot(p1->x - p0->x, p1->y - p0->y), 10.0) << "the array moved by tens of pixels";
+  auto changedAround = [&](const cv::Point2d &p) {
+    int n = 0;
+    for (int y = static_cast<int>(p.y) - 3; y <= static_cast<int>(p.y) + 3; ++y)
+      for (int x = static_cast<int>(p.x) - 3; x <= static_cast<int>(p.x) + 3; ++x) {
+        if (x < 0 || y < 0 || x >= a.cols || y >= a.rows) continue;
+        const cv::Vec3b u = a.at<cv::Vec3b>(y, x), w = b.at<cv::Vec3b>(y, x);
+        if (std::max({std::abs(u[0] - w[0]), std::abs(u[1] - w[1]), std::abs(u[2] - w[2])}) > 30) ++n;
+      }
+    return n;
+  };
+  EXPECT_GT(changedAround(*p0), 10) << "the array left its initial place " << *p0;
+  EXPECT_GT(changedAround(*p1), 10) << "the array is at its final place " << *p1;
+  int outsideText = 0;
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x) {
+      if (y < 70 && x > a.cols - 260) continue;  // time stamp and hit count
+      const cv::Vec3b u = a.at<cv::Vec3b>(y, x), w = b.at<cv::Vec3b>(y, x);
+      if (std::max({std::abs(u[0] - w[0]), std::abs(u[1] - w[1]), std::abs(u[2] - w[2])}) > 30) ++outsideText;
+    }
+  EXPECT_GT(outsideText, 1000) << "pixels changed outside the text";
 }
 
 // Config errors: exit 2, the key named on stderr, no CSV and no summary written.

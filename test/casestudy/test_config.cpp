@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "vpTestCaseConfig.h"
+
 namespace
 {
 const double kDeg = 3.14159265358979323846 / 180.0;
@@ -260,13 +262,20 @@ TEST(CaseConfigPaper, MatchesPaperText)
   EXPECT_NE(md.find(R"(\hat{d}_i = 1.2 d_i, \hat{r}_i = 1.2 r_i, (i = 1, 2), \theta = 0^\circ)"), std::string::npos);
 }
 
+/* The same text from a file or from memory gives the same configuration, every field (names,
+   extrinsics, C, model errors, each setting), only the source name differs; and a configuration
+   that differs in one field is told apart (the comparison can fail). Catches a key that one
+   entry point reads and the other ignores or defaults. */
 TEST(CaseConfigPaper, LoadFromStringSameAsFile)
 {
   const vpCaseConfig a = paper();
   const vpCaseConfig b = loadCaseConfigFromString(paperText(), "memory");
   EXPECT_EQ(b.source_name, "memory");
-  EXPECT_EQ(a.control.lambda, b.control.lambda);
-  EXPECT_EQ(a.cases.size(), b.cases.size());
+  EXPECT_EQ(vpprox_test::configDifference(a, b), "");
+  EXPECT_EQ(a.source_text, b.source_text);
+  vpCaseConfig c = b;
+  applyOverride(c, "cases[id=2].model_errors.redundant.d_scale=1.3");
+  EXPECT_NE(vpprox_test::configDifference(a, c).find("d_scale"), std::string::npos) << vpprox_test::configDifference(a, c);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -7,12 +7,15 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <dirent.h>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
+
+#include "vpTestCaseConfig.h"
 
 namespace
 {
@@ -112,35 +115,58 @@ TEST(CaseConfigAdversarial, HugeMapIsFast)
   EXPECT_LT(s, 20.0);
 }
 
-// Every input kept by the fuzzer (and the seed corpus) loads or gives a vpConfigError.
+/* Every input kept by the fuzzer (and the seed corpus) loads or gives a vpConfigError, and what
+   loads satisfies the fuzz target's invariants (test/fuzz/fuzz_config.cpp checkInvariants, which
+   aborts the fuzzer) and the README's ranges (vpTestCaseConfig.h); an override that is refused
+   leaves the configuration unchanged, field by field (applyOverride's contract). Catches a
+   validation rule lost from the loader (a corpus input then loads out of range, e.g. a negative
+   noise or a latency beyond the run) and an override applied before it is validated. */
 TEST(CaseConfigAdversarial, FuzzCorpus)
 {
   const std::string dir = std::string(VPPROX_SOURCE_DIR) + "/test/fuzz/corpus";
   DIR *d = opendir(dir.c_str());
   ASSERT_NE(d, nullptr) << dir;
-  int n = 0;
+  const vpCaseConfig paper = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+  ASSERT_EQ(vpprox_test::configInvariantViolation(paper), "");
+  int n = 0, loaded = 0, applied = 0, refused = 0;
   while (dirent *e = readdir(d)) {
     const std::string name = e->d_name;
     if (name == "." || name == "..")
       continue;
     const std::string text = readText(dir + "/" + name);
     if (!text.empty() && text[0] == '!') {
-      vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
+      vpCaseConfig cfg = paper;
       std::istringstream lines(text.substr(1));
       std::string line;
       while (std::getline(lines, line)) {
+        const vpCaseConfig before = cfg;
         try {
           applyOverride(cfg, line);
+          ++applied;
+          const std::string bad = vpprox_test::configInvariantViolation(cfg);
+          EXPECT_EQ(bad, "") << name << ": --set " << line << " accepted, breaks " << bad;
         } catch (const vpConfigError &) {
+          ++refused;
+          const std::string diff = vpprox_test::configDifference(before, cfg);
+          EXPECT_EQ(diff, "") << name << ": refused --set " << line << " changed " << diff;
+          EXPECT_EQ(cfg.overrides.size(), before.overrides.size()) << name << ": refused override recorded";
         }
       }
     } else {
-      errorOf(text);
+      try {
+        const vpCaseConfig cfg = loadCaseConfigFromString(text, "corpus.yaml");
+        ++loaded;
+        const std::string bad = vpprox_test::configInvariantViolation(cfg);
+        EXPECT_EQ(bad, "") << name << " loads and breaks " << bad;
+      } catch (const vpConfigError &) {
+      }
     }
     ++n;
   }
   closedir(d);
+  std::printf("[ info ] corpus: %d inputs, %d loaded, %d overrides applied, %d refused\n", n, loaded, applied, refused);
   EXPECT_GE(n, 1);
+  EXPECT_GT(applied + loaded, 0) << "the corpus exercises accepted inputs too";
 }
 
 // The validator's joint limits are those of the robot description data/panda.yaml.

@@ -5,6 +5,7 @@ vpprox_add_gtest(test_sim_robot SOURCES test_robot.cpp LIBS sim)
 vpprox_add_gtest(test_sim_sensors SOURCES test_sensors.cpp LIBS sim)
 vpprox_add_gtest(test_sim_linalg SOURCES test_sim_linalg.cpp LIBS Eigen3::Eigen)
 target_include_directories(test_sim_linalg PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)  # internal header
+vpprox_add_gtest(test_sim_kinematic SOURCES test_kinematic.cpp LIBS sim)
 vpprox_add_gtest(test_sim_robot_vprobot SOURCES testRobotPandaSimVpRobot.cpp LIBS sim)
 vpprox_add_gtest(test_sim_paper_scene SOURCES testPandaPaperScene.cpp LIBS sim yaml-cpp)
 # The example apps/examples/servo_on_robot.cpp on case I: exit code 0 = the mean |e| of the last

@@ -1,11 +1,14 @@
 // Tests of the headless scene renderer and video writer (issue 6, point 3).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <visp_proximity/sim/vpSceneRenderer.h>
@@ -52,17 +55,6 @@ vpSceneSnapshot syntheticScene()
   return s;
 }
 
-int nonBackgroundPixels(const cv::Mat &img, const cv::Scalar &bg)
-{
-  int n = 0;
-  for (int y = 0; y < img.rows; ++y)
-    for (int x = 0; x < img.cols; ++x) {
-      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
-      if (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) > 30) ++n;
-    }
-  return n;
-}
-
 int pixelsNear(const cv::Mat &img, const cv::Scalar &c, int tol)
 {
   int n = 0;
@@ -89,25 +81,111 @@ int changedPixels(const cv::Mat &a, const cv::Mat &b, int tol)
 }
 
 std::string tempPath(const std::string &name) { return testing::TempDir() + "vpprox_" + name; }
+
+// Options that draw the snapshot's objects only (no floor, shadows, frames, legend, text): the
+// empty snapshot is then the background everywhere.
+vpSceneRenderOptions objectsOnly()
+{
+  vpSceneRenderOptions o;
+  o.drawFloor = o.drawShadows = o.drawFrames = o.drawLegend = o.drawText = false;
+  return o;
+}
+
+cv::Point px(const cv::Point2d &p) { return cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))); }
+
+/* Where the snapshot's objects may cover pixels, drawn here from the projection of their geometry
+   (vpSceneRenderer::project, checked against cMf in ProjectionAgreesWithCameraPose): each capsule
+   as a segment widened by its projected radius (f r / depth, the larger of its two ends), the
+   board's quadrilateral, each ray's segment and its end dots, all widened by margin px. */
+cv::Mat coverageMask(const vpSceneRenderer &r, const vpSceneSnapshot &s, int margin)
+{
+  const vpSceneViewpoint &vp = r.viewpoint();
+  const double f = 0.5 * vp.height / std::tan(0.5 * vp.fovY);
+  const vpHomogeneousMatrix cMf = r.cMf();
+  auto depth = [&](const V3 &p) { return cMf[2][0] * p[0] + cMf[2][1] * p[1] + cMf[2][2] * p[2] + cMf[2][3]; };
+  cv::Mat mask(vp.height, vp.width, CV_8UC1, cv::Scalar(0));
+  for (const vpSnapshotCapsule &c : s.capsules) {
+    const auto a = r.project(c.p0), b = r.project(c.p1);
+    if (!a || !b) continue;
+    const double rp = f * c.radius / std::min(depth(c.p0), depth(c.p1));
+    cv::line(mask, px(*a), px(*b), cv::Scalar(255), 2 * (static_cast<int>(std::ceil(rp)) + margin) + 1);
+  }
+  std::vector<cv::Point> quad;
+  for (const V3 &c : s.targetCorners)
+    if (const auto q = r.project(c)) quad.push_back(px(*q));
+  if (quad.size() == 4) {
+    cv::fillConvexPoly(mask, quad, cv::Scalar(255));
+    cv::polylines(mask, quad, true, cv::Scalar(255), 2 * margin + 1);
+  }
+  for (const vpSnapshotRay &ray : s.rays) {
+    const V3 end = ray.hit ? *ray.hit
+                           : V3{ray.origin[0] + ray.maxRange * ray.direction[0], ray.origin[1] + ray.maxRange * ray.direction[1],
+                                ray.origin[2] + ray.maxRange * ray.direction[2]};
+    const auto a = r.project(ray.origin), b = r.project(end);
+    if (!a || !b) continue;
+    cv::line(mask, px(*a), px(*b), cv::Scalar(255), 2 * margin + 3);
+    cv::circle(mask, px(*a), 6 + margin, cv::Scalar(255), cv::FILLED);
+    cv::circle(mask, px(*b), 6 + margin, cv::Scalar(255), cv::FILLED);
+  }
+  return mask;
+}
+
+// Pixels of img that differ from the background (max channel difference > tol) outside mask.
+int strayPixels(const cv::Mat &img, const cv::Scalar &bg, const cv::Mat &mask, int tol, cv::Point *first)
+{
+  int n = 0;
+  const cv::Vec3b b(static_cast<uchar>(bg[0]), static_cast<uchar>(bg[1]), static_cast<uchar>(bg[2]));
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+      if (!mask.at<uchar>(y, x) && std::max({std::abs(img.at<cv::Vec3b>(y, x)[0] - b[0]), std::abs(img.at<cv::Vec3b>(y, x)[1] - b[1]),
+                                             std::abs(img.at<cv::Vec3b>(y, x)[2] - b[2])}) > tol) {
+        if (n++ == 0 && first) *first = cv::Point(x, y);
+      }
+  return n;
+}
 }  // namespace
 
+/* Each object of the snapshot is drawn where its geometry projects, and nothing is drawn elsewhere:
+   with floor, shadows, frames, legend and text off, the pixel at the projected middle of every
+   capsule, of every ray and of the board differs from the background, and every pixel outside the
+   projected geometry (widened by 3 px for anti-aliasing) is the background. Catches objects drawn
+   at the wrong place (a projection off by a transpose, a flipped image axis, a wrong radius) or not
+   at all, which a count of non-background pixels did not. The default options give an image of
+   the viewpoint's size, written as an example for a human (and the final report). */
 TEST(SceneRenderer, ImageHasViewpointSizeAndContent)
 {
-  const vpSceneRenderer renderer;
-  const cv::Mat img = renderer.render(syntheticScene());
-  ASSERT_EQ(img.type(), CV_8UC3);
-  EXPECT_EQ(img.cols, 960);
-  EXPECT_EQ(img.rows, 720);
-  // The arm, the board and the floor grid cover far more than 2 % of the image in the default view.
-  const int n = nonBackgroundPixels(img, renderer.viewpoint().background);
-  EXPECT_GT(n, img.total() / 50) << n << " non-background pixels";
-  // An empty snapshot is the background plus floor, legend and text only: much less.
+  const vpSceneRenderer full;
+  const cv::Mat example = full.render(syntheticScene());
+  ASSERT_EQ(example.type(), CV_8UC3);
+  EXPECT_EQ(example.cols, 960);
+  EXPECT_EQ(example.rows, 720);
+  EXPECT_TRUE(cv::imwrite(std::string(VPPROX_BINARY_DIR) + "/test_renderer_example.png", example));
+
+  const vpSceneRenderer renderer(vpSceneViewpoint(), objectsOnly());
+  const vpSceneSnapshot s = syntheticScene();
+  const cv::Mat img = renderer.render(s);
+  const cv::Scalar bg = renderer.viewpoint().background;
+  const cv::Vec3b b(static_cast<uchar>(bg[0]), static_cast<uchar>(bg[1]), static_cast<uchar>(bg[2]));
+  auto drawnAt = [&](const V3 &p, const std::string &what) {
+    const auto q = renderer.project(p);
+    ASSERT_TRUE(q.has_value()) << what;
+    EXPECT_GT(maxChannelDiff(img.at<cv::Vec3b>(px(*q)), b), 30) << what << " not drawn at its projection " << px(*q);
+  };
+  auto mid = [](const V3 &a, const V3 &c) { return V3{0.5 * (a[0] + c[0]), 0.5 * (a[1] + c[1]), 0.5 * (a[2] + c[2])}; };
+  for (std::size_t i = 0; i < s.capsules.size(); ++i) drawnAt(mid(s.capsules[i].p0, s.capsules[i].p1), "capsule " + std::to_string(i));
+  for (std::size_t i = 0; i + 1 < s.rays.size(); ++i) {
+    ASSERT_TRUE(s.rays[i].hit.has_value()) << "ray " << i << " of the synthetic scene hits";
+    drawnAt(mid(s.rays[i].origin, *s.rays[i].hit), "ray " + std::to_string(i));
+  }
+  // The board's centre, a bit off its grid lines (0.6 m board, 8 cells: lines every 7.5 cm).
+  drawnAt(V3{0.7, 0.02, 0.47}, "board");
+  cv::Point where;
+  const int stray = strayPixels(img, bg, coverageMask(renderer, s, 3), 0, &where);
+  EXPECT_EQ(stray, 0) << "pixels drawn outside the projected geometry, the first at " << where;
+  // The empty snapshot is the background everywhere.
   vpSceneSnapshot empty;
   empty.targetCorners = {};
-  const int nEmpty = nonBackgroundPixels(renderer.render(empty), renderer.viewpoint().background);
-  EXPECT_LT(nEmpty, n / 2) << nEmpty << " vs " << n;
-  // Example image for a human (and the final report).
-  EXPECT_TRUE(cv::imwrite(std::string(VPPROX_BINARY_DIR) + "/test_renderer_example.png", img));
+  EXPECT_EQ(strayPixels(renderer.render(empty), bg, cv::Mat(img.size(), CV_8UC1, cv::Scalar(0)), 0, nullptr), 0);
 }
 
 TEST(SceneRenderer, PngIsWrittenAndReadableLossless)
@@ -127,26 +205,51 @@ TEST(SceneRenderer, PngIsWrittenAndReadableLossless)
   std::remove(path.c_str());
 }
 
+/* Moving the forearm, the flange and the rays 0.15 m up changes the image where they were
+   and where they are, and nowhere else: the pixel at the moved capsule's old and new projected
+   middles changes, and every changed pixel lies in the projected geometry of the moved objects
+   before or after the move (objects only: no shadows or text). Rendering keeps no state between
+   calls: the same snapshot rendered after another one, or by another renderer, gives the same
+   image (a canvas or depth buffer reused without clearing would leak the other scene). */
 TEST(SceneRenderer, ImageChangesWhenRobotMoves)
 {
-  const vpSceneRenderer renderer;
+  const vpSceneRenderer renderer(vpSceneViewpoint(), objectsOnly());
   vpSceneSnapshot s = syntheticScene();
+  const vpSceneSnapshot s0 = s;
   const cv::Mat before = renderer.render(s);
-  // Swing the forearm and flange 0.15 m to the side (and the array and rays with them).
+  // Raise the forearm's end, the flange and the rays 0.15 m (across the line of sight, which is
+  // close to y_0); the rays still hit the board (z up to 0.65 < 0.75).
   for (size_t i = 3; i < s.capsules.size(); ++i) {
-    s.capsules[i].p1[1] += 0.15;
-    if (i > 3) s.capsules[i].p0[1] += 0.15;
+    s.capsules[i].p1[2] += 0.15;
+    if (i > 3) s.capsules[i].p0[2] += 0.15;
   }
   for (auto &r : s.rays) {
-    r.origin[1] += 0.15;
-    if (r.hit) (*r.hit)[1] += 0.15;
+    r.origin[2] += 0.15;
+    if (r.hit) (*r.hit)[2] += 0.15;
   }
   const cv::Mat after = renderer.render(s);
-  // A 5 cm-radius capsule moving 15 cm at ~2.5 m spans tens of pixels: thousands of pixels change.
-  const int n = changedPixels(before, after, 30);
-  EXPECT_GT(n, 1000) << n << " pixels changed";
-  // ...and rendering is deterministic: the same snapshot gives the same image.
-  EXPECT_EQ(changedPixels(after, renderer.render(s), 0), 0);
+  // Only the moved objects, before and after.
+  vpSceneSnapshot moved0 = s0, moved1 = s;
+  moved0.capsules.erase(moved0.capsules.begin(), moved0.capsules.begin() + 3);
+  moved1.capsules.erase(moved1.capsules.begin(), moved1.capsules.begin() + 3);
+  moved0.targetCorners = moved1.targetCorners = {};
+  cv::Mat region;
+  cv::bitwise_or(coverageMask(renderer, moved0, 3), coverageMask(renderer, moved1, 3), region);
+  int outside = 0;
+  for (int y = 0; y < before.rows; ++y)
+    for (int x = 0; x < before.cols; ++x)
+      if (!region.at<uchar>(y, x) && maxChannelDiff(before.at<cv::Vec3b>(y, x), after.at<cv::Vec3b>(y, x)) > 0) ++outside;
+  EXPECT_EQ(outside, 0) << "pixels changed away from the moved objects";
+  const V3 m0 = {0.475, 0.0, 0.45}, m1 = {0.475, 0.0, 0.60};  // middle of capsule 4 (flange, radius 4 cm)
+  for (const V3 &p : {m0, m1}) {
+    const auto q = renderer.project(p);
+    ASSERT_TRUE(q.has_value());
+    EXPECT_GT(maxChannelDiff(before.at<cv::Vec3b>(px(*q)), after.at<cv::Vec3b>(px(*q))), 30) << "at " << px(*q);
+  }
+  // No state between renders.
+  const vpSceneRenderer other(vpSceneViewpoint(), objectsOnly());
+  EXPECT_EQ(changedPixels(renderer.render(s0), before, 0), 0) << "the same snapshot after another one";
+  EXPECT_EQ(changedPixels(other.render(s), after, 0), 0) << "another renderer";
 }
 
 TEST(SceneRenderer, MissedRayIsDrawnInItsColour)
@@ -163,6 +266,20 @@ TEST(SceneRenderer, MissedRayIsDrawnInItsColour)
   // A 0.4 m dashed ray (half drawn, 2 px wide) at ~2.5 m: ~0.2 m * 620 px/m / 2.5 * 2 ~ 100 px.
   EXPECT_GT(withMiss, 40) << withMiss;
   EXPECT_EQ(without, 0);
+  // ... and every missed-ray pixel lies along the missed ray's projected segment (within 4 px).
+  vpSceneSnapshot missOnly;
+  missOnly.targetCorners = {};
+  missOnly.rays = {syntheticScene().rays.back()};
+  const cv::Mat mask = coverageMask(renderer, missOnly, 4);
+  const cv::Mat img = renderer.render(syntheticScene());
+  const cv::Scalar c = vpSceneRenderer::missedRayColour();
+  int away = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      if (!mask.at<uchar>(y, x) && std::abs(p[0] - c[0]) <= 25 && std::abs(p[1] - c[1]) <= 25 && std::abs(p[2] - c[2]) <= 25) ++away;
+    }
+  EXPECT_EQ(away, 0) << "missed-ray pixels away from the missed ray";
 }
 
 TEST(SceneRenderer, NearCapsuleOccludesFarBoardAndNotTheOpposite)
@@ -249,7 +366,25 @@ TEST(SceneRenderer, GeometryBehindOrThroughTheCameraIsClipped)
   cv::Mat img;
   ASSERT_NO_THROW(img = renderer.render(s));
   EXPECT_EQ(img.cols, 960);
-  EXPECT_GT(nonBackgroundPixels(img, vp.background), 1000);
+  // The straddling board's plane z = (y + 3) / 4 passes through the eye (0, -1, 0.5): the board is
+  // seen edge-on, as the image row where its plane meets the image, 360 - f / 4. Whatever it
+  // changes (its cells in front of the camera, clipped at the near plane) lies on that row: a cell
+  // behind the camera projected through it would land elsewhere.
+  vpSceneSnapshot noBoard = s;
+  noBoard.targetCorners = {};
+  const cv::Mat without = renderer.render(noBoard);
+  const double f = 0.5 * vp.height / std::tan(0.5 * vp.fovY);
+  const double row = 360.0 - f / 4.0;
+  int onRow = 0, offRow = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+      if (maxChannelDiff(img.at<cv::Vec3b>(y, x), without.at<cv::Vec3b>(y, x)) > 0) (std::fabs(y - row) <= 3.0 ? onRow : offRow)++;
+  EXPECT_GT(onRow, 20) << "the board's edge-on line is drawn";
+  EXPECT_EQ(offRow, 0) << "board pixels away from its edge-on line (row " << row << ")";
+  // The capsule with a NaN end point draws nothing: the image is the one without it.
+  vpSceneSnapshot noNaN = s;
+  noNaN.capsules.pop_back();
+  EXPECT_EQ(changedPixels(renderer.render(noNaN), img, 0), 0);
 }
 
 TEST(SceneRenderer, BadViewpointThrowsNamingTheField)
