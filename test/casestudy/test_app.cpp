@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "vpTestCsv.h"
+#include "vpTestProcess.h"
 #include "vpTestTempDir.h"
 
 #include <opencv2/core.hpp>
@@ -30,18 +31,9 @@ namespace fs = std::filesystem;
 
 namespace
 {
-struct AppRun {
-  int code{-1};
-  std::string out, err;
-};
+using vpprox_test::AppRun;
 
-std::string readBytes(const fs::path &path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vpprox_test::readBytes;
 
 // TempDir of test/common/vpTestTempDir.h, named after this binary.
 struct TempDir : vpprox_test::TempDir {
@@ -50,41 +42,10 @@ struct TempDir : vpprox_test::TempDir {
 
 // Runs the executable with \p args (already shell-quoted where needed), stdout/stderr captured in
 // \p dir; returns the exit status.
-AppRun runApp(const std::string &args, const fs::path &dir)
-{
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + VPPROX_CASE_EXE + "' " + args + " > '" + out.string() + "' 2> '" +
-                          err.string() + "'";
-  const int st = std::system(cmd.c_str());
-  AppRun r;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = readBytes(out);
-  r.err = readBytes(err);
-  return r;
-}
+AppRun runApp(const std::string &args, const fs::path &dir) { return vpprox_test::runExe(VPPROX_CASE_EXE, args, dir); }
 
-
-// A CSV as header + rows of strings.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::string get(std::size_t r, const std::string &col) const
-  {
-    const auto it = std::find(header.begin(), header.end(), col);
-    EXPECT_NE(it, header.end()) << "no column " << col;
-    return it == header.end() ? "" : rows.at(r).at(static_cast<std::size_t>(it - header.begin()));
-  }
-};
-
-Table readTable(const fs::path &path)
-{
-  Table t;
-  std::ifstream in(path);
-  std::string line;
-  if (std::getline(in, line)) t.header = vpprox_test::splitCsvLine(line);
-  while (std::getline(in, line)) t.rows.push_back(vpprox_test::splitCsvLine(line));
-  return t;
-}
+using vpprox_test::Table;
+Table readTable(const fs::path &path) { return vpprox_test::readTable(path.string()); }
 
 const std::string kSummaryHeader = "case,array,law,status,final_error_true_m,time_to_converge_s,min_criterion,"
                                    "min_lambda_min,initial_error_true_m,t_end_s,steps,message";

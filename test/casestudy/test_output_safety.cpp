@@ -10,6 +10,7 @@
 #include <cmath>  // before vpTestCsv.h, which uses std::nan
 
 #include "vpTestCsv.h"
+#include "vpTestProcess.h"
 #include "vpTestTempDir.h"
 
 #include <fcntl.h>
@@ -40,13 +41,7 @@ struct TempDir : vpprox_test::TempDir {
   explicit TempDir(const std::string &name) : vpprox_test::TempDir("safety", name) {}
 };
 
-std::string readBytes(const fs::path &path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vpprox_test::readBytes;
 
 void writeBytes(const fs::path &path, const std::string &s)
 {
@@ -81,27 +76,8 @@ std::size_t lineCount(const fs::path &path)
   return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
 }
 
-// A CSV as header + rows of strings.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::string get(std::size_t r, const std::string &col) const
-  {
-    const auto it = std::find(header.begin(), header.end(), col);
-    EXPECT_NE(it, header.end()) << "no column " << col;
-    return it == header.end() ? "" : rows.at(r).at(static_cast<std::size_t>(it - header.begin()));
-  }
-};
-
-Table readTable(const fs::path &path)
-{
-  Table t;
-  std::ifstream in(path);
-  std::string line;
-  if (std::getline(in, line)) t.header = vpprox_test::splitCsvLine(line);
-  while (std::getline(in, line)) t.rows.push_back(vpprox_test::splitCsvLine(line));
-  return t;
-}
+using vpprox_test::Table;
+Table readTable(const fs::path &path) { return vpprox_test::readTable(path.string()); }
 
 // ---- child processes -------------------------------------------------------------------------
 
@@ -153,10 +129,7 @@ int waitExit(const Child &c)
   return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
 }
 
-struct AppRun {
-  int code{-1};
-  std::string out, err;
-};
+using vpprox_test::AppRun;
 
 AppRun run(const std::string &exe, const std::vector<std::string> &args, const fs::path &dir, const std::string &tag,
            rlim_t fileSizeLimit = 0)

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "vpTestCsv.h"
+#include "vpTestProcess.h"
 #include "vpTestTempDir.h"
 
 #include <fcntl.h>
@@ -35,18 +36,9 @@ namespace
 {
 const std::string kConfig = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
 
-struct AppRun {
-  int code{-1};
-  std::string out, err;
-};
+using vpprox_test::AppRun;
 
-std::string readBytes(const fs::path &path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vpprox_test::readBytes;
 
 void writeText(const fs::path &path, const std::string &text)
 {
@@ -58,47 +50,16 @@ struct TempDir : vpprox_test::TempDir {
   explicit TempDir(const std::string &name) : vpprox_test::TempDir("sweep", name) {}
 };
 
-std::string q(const fs::path &p) { return "'" + p.string() + "'"; }
-
-// Runs \p exe with \p args through the shell, stdout/stderr captured in \p dir.
-AppRun run(const std::string &exe, const std::string &args, const fs::path &dir)
-{
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "'" + exe + "' " + args + " > " + q(out) + " 2> " + q(err);
-  const int st = std::system(cmd.c_str());
-  AppRun r;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = readBytes(out);
-  r.err = readBytes(err);
-  return r;
-}
+std::string q(const fs::path &p) { return vpprox_test::shellQuote(p); }
+AppRun run(const std::string &exe, const std::string &args, const fs::path &dir) { return vpprox_test::runExe(exe, args, dir); }
 
 AppRun sweep(const fs::path &sweepFile, const fs::path &out, const std::string &extra, const fs::path &dir)
 {
   return run(VPPROX_SWEEP_EXE, "-c " + q(kConfig) + " -s " + q(sweepFile) + " -o " + q(out) + " -q " + extra, dir);
 }
 
-// A CSV as header + rows of strings.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::string get(std::size_t r, const std::string &col) const
-  {
-    const auto it = std::find(header.begin(), header.end(), col);
-    EXPECT_NE(it, header.end()) << "no column " << col;
-    return it == header.end() ? "" : rows.at(r).at(static_cast<std::size_t>(it - header.begin()));
-  }
-};
-
-Table readTable(const fs::path &path)
-{
-  Table t;
-  std::ifstream in(path);
-  std::string line;
-  if (std::getline(in, line)) t.header = vpprox_test::splitCsvLine(line);
-  while (std::getline(in, line)) t.rows.push_back(vpprox_test::splitCsvLine(line));
-  return t;
-}
+using vpprox_test::Table;
+Table readTable(const fs::path &path) { return vpprox_test::readTable(path.string()); }
 
 // Two numbers printed with different precisions (shortest round-trip, %.9g) agree.
 void expectSameNumber(const std::string &a, const std::string &b, const std::string &what)

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 namespace vpprox_test
 {
 /*! The comma-separated fields of one CSV line (a trailing comma gives a last empty field). */
@@ -60,5 +62,28 @@ inline NumericCsv readNumericCsv(const std::string &path)
     c.rows.push_back(std::move(row));
   }
   return c;
+}
+
+/*! A CSV as header + rows of strings (fields as written). */
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  /*! Field \p col of row \p r; "" (and a test failure) when there is no such column. */
+  std::string get(std::size_t r, const std::string &col) const
+  {
+    const auto it = std::find(header.begin(), header.end(), col);
+    EXPECT_NE(it, header.end()) << "no column " << col;
+    return it == header.end() ? "" : rows.at(r).at(static_cast<std::size_t>(it - header.begin()));
+  }
+};
+
+inline Table readTable(const std::string &path)
+{
+  Table t;
+  std::ifstream in(path);
+  std::string line;
+  if (std::getline(in, line)) t.header = splitCsvLine(line);
+  while (std::getline(in, line)) t.rows.push_back(splitCsvLine(line));
+  return t;
 }
 }  // namespace vpprox_test
