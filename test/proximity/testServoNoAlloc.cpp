@@ -14,39 +14,7 @@
 
 #include "vpProxTestUtils.h"
 
-// ViSP's vpArray2D allocates with malloc/realloc, operator new ends in malloc: count the glibc
-// malloc family itself (forwarding to glibc's __libc_* entry points).
-// Under AddressSanitizer the malloc family belongs to the sanitizer's runtime: the hook is then
-// compiled out (VPPROX_NO_MALLOC_HOOK, set by CMake) and the tests report themselves skipped.
-namespace
-{
-std::atomic<long> g_allocs{0};
-}
-#ifdef VPPROX_NO_MALLOC_HOOK
-#define VPPROX_REQUIRE_MALLOC_HOOK() GTEST_SKIP() << "malloc counting hook disabled under sanitizers"
-#else
-#define VPPROX_REQUIRE_MALLOC_HOOK() (void)0
-extern "C" {
-void *__libc_malloc(std::size_t);
-void *__libc_calloc(std::size_t, std::size_t);
-void *__libc_realloc(void *, std::size_t);
-void *malloc(std::size_t n)
-{
-  ++g_allocs;
-  return __libc_malloc(n);
-}
-void *calloc(std::size_t n, std::size_t m)
-{
-  ++g_allocs;
-  return __libc_calloc(n, m);
-}
-void *realloc(void *p, std::size_t n)
-{
-  ++g_allocs;
-  return __libc_realloc(p, n);
-}
-}
-#endif
+#include "vpTestMallocCounter.h"  // g_allocs, VPPROX_REQUIRE_MALLOC_HOOK
 
 using namespace vpprox_test;
 
