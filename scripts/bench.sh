@@ -60,23 +60,24 @@ if [ "${SKIP_SUITE:-0}" != 1 ]; then
 fi
 # Sweep throughput (issues 13, 18): point-runs per second (a point-run: one array, one law, the
 # configuration's 10 s at 100 Hz) on the kinematic plant and on the Bullet Panda, with 1 and 2
-# threads and with 1 and 2 MPI ranks; and the coordinator's cost per point-run (runs of 0.01 s).
+# threads and with 1 and 2 MPI ranks; and tiny point-runs (0.02 s) under 2 ranks, where the per-point
+# set-up and the coordinator dominate.
 if [ "${SKIP_SWEEP:-0}" != 1 ] && cmake --build "$BUILD_DIR" -j "$JOBS" --target vpprox_sweep > "$BUILD_DIR.sweep-build.log" 2>&1; then
   sweep_exe="$BUILD_DIR/apps/vpprox_sweep"
   mpi=(mpirun --oversubscribe)
   [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
-  rate() {  # rate <label> <sweep file> <launcher...> -- <extra args...>: prints point-runs/s
+  rate() {  # rate <label> <sweep file> <launcher...> -- <extra args...>: point-runs per wall s and per CPU s
     local label=$1 file=$2; shift 2
-    local launcher=() extra=()
+    local launcher=()
     while [ "$1" != "--" ]; do launcher+=("$1"); shift; done; shift
-    extra=("$@")
     local out; out=$(mktemp -d)
-    local t0 t1; t0=$(date +%s.%N)
-    "${launcher[@]}" "$sweep_exe" -c "$root/config/paper.yaml" -s "$root/config/sweeps/$file" -o "$out" -q "${extra[@]}"
-    t1=$(date +%s.%N)
+    local t; t=$( { TIMEFORMAT='%R %U %S'; time "${launcher[@]}" "$sweep_exe" -c "$root/config/paper.yaml" \
+                    -s "$root/config/sweeps/$file" -o "$out" -q "$@" > /dev/null; } 2>&1 | tail -1 )
+    local wall user sys; read -r wall user sys <<< "$t"
     local n; n=$(($(wc -l < "$out/points.csv") - 1))
-    printf "sweep %-34s %5d point-runs in %6.2f s: %7.1f point-runs/s\n" "$label" "$n" "$(echo "$t1 - $t0" | bc -l)" \
-      "$(echo "$n / ($t1 - $t0)" | bc -l)" | tee -a "$RESULTS/bench.txt"
+    printf "sweep %-42s %5d point-runs in %6.2f s wall (%6.2f s CPU): %7.1f point-runs/s, %6.1f per CPU s\n" \
+      "$label" "$n" "$wall" "$(echo "$user + $sys" | bc -l)" "$(echo "$n / $wall" | bc -l)" \
+      "$(echo "$n / ($user + $sys)" | bc -l)" | tee -a "$RESULTS/bench.txt"
     rm -rf "$out"
   }
   rate "kinematic (scale.yaml), --jobs 1" scale.yaml env -- --jobs 1
@@ -87,7 +88,7 @@ if [ "${SKIP_SWEEP:-0}" != 1 ] && cmake --build "$BUILD_DIR" -j "$JOBS" --target
     rate "kinematic, mpirun -np 1 --jobs 1" scale.yaml "${mpi[@]}" -np 1 -- --jobs 1
     rate "kinematic, mpirun -np 2 --jobs 1" scale.yaml "${mpi[@]}" -np 2 -- --jobs 1
     rate "bullet, mpirun -np 2 --jobs 1" theta_bullet.yaml "${mpi[@]}" -np 2 -- --jobs 1
-    rate "coordinator (0.01 s runs), -np 2 --jobs 1" extrinsics_vs_theta.yaml "${mpi[@]}" -np 2 -- --jobs 1 --set control.duration_s=0.01
+    rate "coordinator (0.02 s runs), -np 2 --jobs 1" extrinsics_vs_theta.yaml "${mpi[@]}" -np 2 -- --jobs 1 --set stop.convergence_hold_s=0.01 --set control.duration_s=0.02
   fi
 else
   echo "sweep: vpprox_sweep does not build or SKIP_SWEEP=1, skipped" | tee -a "$RESULTS/bench.txt"

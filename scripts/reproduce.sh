@@ -6,6 +6,7 @@
 #   RESULTS=out scripts/reproduce.sh      # another output folder
 #   RENDER=0 scripts/reproduce.sh         # no scene snapshots
 #   VIDEO=25 scripts/reproduce.sh         # also an AVI video per run at 25 fps (results/videos/)
+#   SWEEPS=0 scripts/reproduce.sh         # without the sweeps of config/sweeps/ (results/sweeps/)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -20,6 +21,9 @@ render_opt=()
 "$BUILD_DIR/apps/vpprox_case" --all --config "$root/config/paper.yaml" --output "$RESULTS" "${render_opt[@]}"
 BUILD_DIR="$BUILD_DIR" "$root/scripts/normal_readings.sh" "$RESULTS"
 "$BUILD_DIR/apps/vpprox_stability_map" --config "$root/config/paper.yaml" --output "$RESULTS" | tee "$RESULTS/stability_map.txt"
+if [ "${SWEEPS:-1}" = 1 ]; then  # the convergence-domain sweeps of config/sweeps/ (about 2 min on 2 cores)
+  BUILD_DIR="$BUILD_DIR" RESULTS="$RESULTS/sweeps" "$root/scripts/sweeps.sh"
+fi
 /usr/bin/python3 "$root/scripts/plot_results.py" "$RESULTS"
 /usr/bin/python3 "$root/scripts/make_report.py" "$RESULTS"
 echo "reproduce: see $RESULTS/REPORT.md"
