@@ -4,11 +4,11 @@
 # per mutant (~1-3 min each on 2 cores).
 #
 #   scripts/mutants.sh                 # every mutant
-#   scripts/mutants.sh noise           # only the mutants whose name contains "noise"
+#   scripts/mutants.sh 'noise|latency' # only the mutants whose name matches this extended regex
 #   MUTANTS_DIR=/tmp/m JOBS=2 scripts/mutants.sh
 #
-# The working tree (with its uncommitted changes) is copied to a temporary directory and built
-# there once; each mutant is one sed expression on one source file, applied to the copy alone,
+# The working tree (with its uncommitted changes) is copied to a temporary directory (a fresh
+# copy and build directory at every invocation) and built there once; each mutant is one sed expression on one source file, applied to the copy alone,
 # then the test binaries that cover that file are rebuilt and run whole. A mutant is killed when
 # a test that passes on the unmutated copy fails (or a binary crashes, times out or does not
 # build); it survives otherwise. The tree under test is never modified.
@@ -21,6 +21,9 @@ only="${1:-}"
 src="$work/src"
 build="$work/build"
 logs="$work/logs"
+# A fresh copy and build every time: cp -a keeps the sources' times, which can be older than the
+# objects of a previous run, and make would then reuse stale objects.
+rm -rf "$src" "$build" "$logs"
 mkdir -p "$src" "$logs"
 
 # ---- the mutants: name, file, test targets, sed expression ----------------------------------------
@@ -34,9 +37,10 @@ KIN=src/sim/vpSimKinematicEndEffector.cpp
 
 # Convergence rule and time to converge (issue 14 "A bug" and "No test produces converged").
 mutant start-converged-ttc   $LOOP "$CS" 's/lastAbove = t - cfg\.control\.period_s;/lastAbove = -1.0;/'
-mutant rule-last-sample-only $LOOP "$CS" 's/const bool held = res\.steps > 0 && res\.tEnd - I\.lastAbove >= I\.cfg\.stop\.convergence_hold_s - 1e-9;/const bool held = res.steps > 0 \&\& I.lastAbove < res.tEnd;/'
+mutant rule-last-sample-only $LOOP "$CS" 's/const bool held = res\.steps > 0 \&\& I\.heldBelow(res\.tEnd);/const bool held = res.steps > 0 \&\& I.lastAbove < res.tEnd;/'
 mutant ttc-last-above        $LOOP "$CS" 's/res\.timeToConverge = I\.lastAbove + I\.cfg\.control\.period_s;/res.timeToConverge = I.lastAbove;/'
-mutant end-on-conv-no-hold   $LOOP "$CS" 's/t - lastAbove >= cfg\.stop\.convergence_hold_s + 1e-9/t - lastAbove >= 1e-9/'
+mutant end-on-conv-no-hold   $LOOP "$CS" 's/if (cfg\.stop\.end_on_convergence \&\& heldBelow(t)) return false;/if (cfg.stop.end_on_convergence \&\& t - lastAbove >= 1e-9) return false;/'
+mutant hold-one-period-short $LOOP "$CS" 's/return t - lastAbove >= cfg\.stop\.convergence_hold_s + cfg\.control\.period_s - 1e-9;/return t - lastAbove >= cfg.stop.convergence_hold_s - 1e-9;/'
 # The logged criterion (issue 14: "computed from the estimated model ... case IV's 0.0124 becomes 1").
 mutant criterion-estimated   $LOOP "$CS" 's/vpProximityStability::evaluate(trueArray, deltaTrue, nT, task, stab)/vpProximityStability::evaluate(estArray, delta, nHat, task, stab)/'
 mutant criterion-measured    $LOOP "$CS" 's/vpProximityStability::evaluate(trueArray, deltaTrue, nT, task, stab)/vpProximityStability::evaluate(trueArray, delta, nT, task, stab)/'
@@ -53,7 +57,9 @@ mutant latency-truth-delayed $LOOP "$CS" 's/const bool scanIsNow = std::fabs(sca
 mutant latency-grid-strict   $SENS "test_sim_sensors $CS" 's/m_queue\.front()\.sampleTime <= t - m_params\.latency + kTimeEps/m_queue.front().sampleTime < t - m_params.latency - kTimeEps/'
 mutant latency-ignored       $SENS "test_sim_sensors $CS" 's/m_queue\.front()\.sampleTime <= t - m_params\.latency + kTimeEps/m_queue.front().sampleTime <= t + kTimeEps/'
 mutant sampling-grid-late    $SENS "test_sim_sensors $CS" 's/due = !m_lastSample || t >= m_nextDue - kTimeEps;/due = !m_lastSample || t > m_nextDue + kTimeEps;/'
-mutant latency-hold-moves    $LOOP "$CS" 's/plant->run(nullptr, physicsPerControl, false);/plant->run(\&v, physicsPerControl, false);/'
+# (Commanding the held twist v instead of a stop during the latency hold is an equivalent mutant:
+# v is still zero then.) The hold one physics step short: the plant's clock drifts from t = k T.
+mutant latency-hold-short    $LOOP "$CS" 's/plant->run(nullptr, physicsPerControl, false);/plant->run(nullptr, physicsPerControl - 1, false);/'
 # Noise model.
 mutant noise-shared-draw     $SENS "test_sim_sensors $CS" 's/const double draw = (rng && a > 0\.0) ? noise(\*rng) : 0\.0;/static thread_local double shared = 0.0; if (i == 0) shared = (rng \&\& a > 0.0) ? noise(*rng) : 0.0; const double draw = shared;/'
 mutant noise-gaussian        $SENS "test_sim_sensors $CS" 's/std::uniform_real_distribution<double> noise(-a, a);/std::normal_distribution<double> noise(0.0, a \/ 1.7320508075688772);/'
@@ -61,6 +67,8 @@ mutant noise-triangular      $SENS "test_sim_sensors $CS" 's/const double draw =
 # Stop paths.
 mutant not-facing-singular   $LOOP "$CS" 's/code == vpProximityException::sensorNotFacing  ? vpRunStatus::TargetLost/code == vpProximityException::sensorNotFacing  ? vpRunStatus::Singular/'
 mutant out-of-range-ignored  $SENS "test_sim_sensors $CS" 's/} else if (\*s > m_params\.maxRange) {/} else if (*s > 10.0 * m_params.maxRange) {/'
+mutant nonfinite-as-singular $LOOP "$CS" 's/^\(\s*\): vpRunStatus::NonFinite;$/\1: vpRunStatus::Singular;/'
+mutant kin-pose-check-off    src/casestudy/vpCasePlant.cpp "$CS" 's/if (checkFaults \&\& !finitePose())/if (false \&\& !finitePose())/'
 mutant logged-nonfinite-off  $LOOP "$CS" 's/if (!allFinite(row, c)) {/if (false) {/'
 mutant divergence-no-floor   $LOOP "$CS" 's/std::max(res\.initialErrorTrue, 1e-3)/res.initialErrorTrue/'
 mutant divergence-floor-1cm  $LOOP "$CS" 's/std::max(res\.initialErrorTrue, 1e-3)/std::max(res.initialErrorTrue, 1e-2)/'
@@ -123,7 +131,7 @@ done
 killed=() survived=() notapplied=()
 for i in "${!names[@]}"; do
   name="${names[$i]}" file="${files[$i]}" expr="${exprs[$i]}"
-  [ -z "$only" ] || [[ "$name" == *"$only"* ]] || continue
+  [ -z "$only" ] || [[ "$name" =~ $only ]] || continue
   orig="$logs/$name.orig"
   cp "$src/$file" "$orig"
   sed -i -e "$expr" "$src/$file"

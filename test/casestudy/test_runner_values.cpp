@@ -177,10 +177,9 @@ TEST(RunnerValuesConvergence, EndOfDurationAgreesWithEndOnConvergence)
     EXPECT_NEAR(*r.timeToConverge, *early.timeToConverge, 1e-9) << buf;
     const bool held = duration - *r.timeToConverge >= cfg.stop.convergence_hold_s - 1e-9;
     EXPECT_EQ(r.status, held ? vpRunStatus::Converged : vpRunStatus::NotConverged)
-        << buf << ": " << r.message << (held ? "" : "\nBUG (src/casestudy/vpClosedLoop.cpp, vpClosedLoop::finish): a run that "
-        "held below the threshold for hold - T is reported converged: finish() tests tEnd - lastAbove >= hold - 1e-9, one "
-        "control period less than the end_on_convergence rule in controlStep() (t - lastAbove >= hold + 1e-9), which "
-        "did not stop the same run at this time");
+        << buf << ": " << r.message << (held ? "" : "\nthe run held below the threshold for hold - T only: the status at the end of the duration "
+                                "(vpClosedLoop::finish) disagrees with the end_on_convergence rule, which did not stop "
+                                "the same run at this time");
   }
 }
 
