@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -308,10 +309,15 @@ TEST(SimProximitySensors, NoiseIsUniformWithinAmplitudeAndSeeded)
   EXPECT_NE(a, c);
   // reset() restarts the same sequence
   vpSimProximitySensors s(array, sp);
-  const vpSimProximityReading first = s.read(robot)->readings[0];
+  const auto &firstScan = s.read(robot);
+  ASSERT_TRUE(firstScan);
+  const vpSimProximityReading first = firstScan->readings[0];
   robot.step();
   s.reset();
-  const vpSimProximityReading again = s.read(robot)->readings[0];
+  const auto &againScan = s.read(robot);
+  ASSERT_TRUE(againScan);
+  const vpSimProximityReading again = againScan->readings[0];
+  ASSERT_TRUE(first.measured && first.trueDistance && again.measured && again.trueDistance);
   EXPECT_EQ(*first.measured - *first.trueDistance, *again.measured - *again.trueDistance);
 }
 
@@ -335,7 +341,9 @@ TEST(SimProximitySensors, SamplingPeriodAndLatency)
   int outputs = 0;
   for (int k = 0; k < 300; ++k) {
     const double t = robot.getTime();
-    history[std::lround(t / 1e-3)] = *immediate.read(robot)->trueVector();
+    const auto &now = immediate.read(robot);
+    ASSERT_TRUE(now && now->trueVector()) << "t = " << t;
+    history[std::lround(t / 1e-3)] = *now->trueVector();
     const auto &out = delayed.read(robot);
     if (t < pa.latency - 1e-9) {
       EXPECT_FALSE(out) << "t = " << t;
@@ -345,9 +353,12 @@ TEST(SimProximitySensors, SamplingPeriodAndLatency)
       EXPECT_NEAR(std::remainder(ts, pa.samplingPeriod), 0.0, 1e-9) << "t = " << t;  // on the sampling grid
       EXPECT_LE(ts, t - pa.latency + 1e-9);
       EXPECT_GT(ts, t - pa.latency - pa.samplingPeriod - 1e-9);  // the newest sample old enough
-      const vpColVector &ref = history.at(std::lround(ts / 1e-3));
+      const auto ref = history.find(std::lround(ts / 1e-3));
+      ASSERT_NE(ref, history.end()) << "a sample time that is no physics step: " << ts;
+      const std::optional<vpColVector> got = out->trueVector();
+      ASSERT_TRUE(got) << "t = " << t;
       for (unsigned i = 0; i < 3; ++i)
-        EXPECT_EQ((*out->trueVector())[i], ref[i]);
+        EXPECT_EQ((*got)[i], ref->second[i]);
       ++outputs;
     }
     robot.step();
