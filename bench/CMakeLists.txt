@@ -35,7 +35,7 @@ endif()
 
 if(VPPROX_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND vpprox_bench --benchmark_min_time=0.01
-           "--benchmark_filter=BM_ControlStep|BM_Kernel|BM_Gershgorin|BM_Stability|BM_Svd|BM_SimCollisionCheck")
+           "--benchmark_filter=BM_ControlStep|BM_Stability|BM_Svd|BM_SimCollisionCheck")
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
   add_test(NAME bench_check COMMAND vpprox_bench --check-only)
   if(COMMAND vpprox_add_gtest)

@@ -9,7 +9,6 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPlane.h>
 
-#include <visp_proximity/detail/vpProximityKernel.h>
 
 namespace vpprox_bench
 {
@@ -78,21 +77,10 @@ vpVispTaskGeneric::vpVispTaskGeneric(const vpProximityArray &a) : array(a)
 
 void vpVispTaskGeneric::step(const vpControlInput &in, vpColVector &v)
 {
-  namespace K = vpProximityKernel;
-  const K::Geometry &g = array.geometry();
-  K::Reduced r;
-  const K::Vec3 n(in.eN_T[0], in.eN_T[1], in.eN_T[2]);
-  if (K::reduce(g, in.delta.data, n, r) != K::Status::Ok)
-    throw vpException(vpException::fatalError, "vpVispTaskGeneric: degenerate benchmark input");
-  K::Mat36 Lk;
-  K::interaction(r, Lk);  // eq. (7)/(10)
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = 0; j < 6; ++j)
-      L[i][j] = Lk(i, j);
-  double sk[3] = {0.0, 0.0, 0.0};  // s = C delta, eq. (6)/(9)
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < g.n; ++j)
-      sk[i] += g.C(i, j) * in.delta.data[j];
+  // What a ViSP user writes with the public API: L_e (eq. (7)/(10)) and s = C delta (eq. (6)/(9))
+  // from the array, then vpServo's pseudo-inverse law.
+  L = array.interactionMatrix(in.delta, in.eN_T);
+  const vpColVector sk = array.getC() * in.delta;
   s.set_s(sk[0], sk[1], sk[2]);
   s.setInteractionMatrix(L);
   v = task.computeControlLaw();

@@ -22,13 +22,12 @@
 
 #include <visp3/core/vpMatrix.h>
 
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityStability.h>
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/vpServoProximity.h>
 
 #include "vpBenchControl.h"
 
-namespace K = vpProximityKernel;
 using namespace vpprox_bench;
 
 namespace
@@ -100,82 +99,16 @@ void BM_Svd_PseudoInverse_3x6(benchmark::State &state)
   }
 }
 
-// Where our step's time goes (minimal array): the one-pass kernel computeControlLaw calls
-// (controlStep: reduce, e, L, L^-, L^+), the law's product, and each separate kernel alone.
-enum class KernelPart { ControlStep, Reduce, TaskError, Interaction, GeneralizedInverse, PseudoInverse, Law };
-void kernelPart(benchmark::State &state, KernelPart part)
-{
-  const std::vector<vpControlInput> &in = inputsOf(false);
-  const K::Geometry &g = arrayOf(false).geometry();
-  const vpColVector ds = arrayOf(false).desiredReadings(kDesiredDistance);
-  std::vector<K::Reduced> red(kInputs);
-  std::vector<K::Mat63> Lm(kInputs);
-  std::vector<K::Vec3> e(kInputs);
-  for (int k = 0; k < kInputs; ++k) {
-    const vpControlInput &x = in[static_cast<std::size_t>(k)];
-    K::reduce(g, x.delta.data, K::Vec3(x.eN_T[0], x.eN_T[1], x.eN_T[2]), red[static_cast<std::size_t>(k)]);
-    K::generalizedInverse(red[static_cast<std::size_t>(k)], Lm[static_cast<std::size_t>(k)]);
-    K::taskError(g, x.delta.data, ds.data, e[static_cast<std::size_t>(k)]);
-  }
-  K::Reduced r;
-  K::Mat36 L;
-  K::Mat63 out;
-  K::Vec3 ek;
-  K::Vec6 v;
-  K::Step step;
-  unsigned int i = 0;
-  for (auto _ : state) {
-    const std::size_t k = i++ & (kInputs - 1);
-    switch (part) {
-    case KernelPart::ControlStep:
-      K::controlStep(g, in[k].delta.data, in[k].delta.data, ds.data, red[k].n_T, step);
-      benchmark::DoNotOptimize(step.Lplus.data());
-      break;
-    case KernelPart::Reduce:
-      K::reduce(g, in[k].delta.data, red[k].n_T, r);
-      benchmark::DoNotOptimize(r.beta.data());
-      break;
-    case KernelPart::TaskError:
-      K::taskError(g, in[k].delta.data, ds.data, ek);
-      benchmark::DoNotOptimize(ek.data());
-      break;
-    case KernelPart::Interaction:
-      K::interaction(red[k], L);
-      benchmark::DoNotOptimize(L.data());
-      break;
-    case KernelPart::GeneralizedInverse:
-      K::generalizedInverse(red[k], out);
-      benchmark::DoNotOptimize(out.data());
-      break;
-    case KernelPart::PseudoInverse:
-      K::pseudoInverseFromGeneralized(red[k].n_T, Lm[k], out);
-      benchmark::DoNotOptimize(out.data());
-      break;
-    case KernelPart::Law:
-      v = -kLambda * (Lm[k] * e[k]);
-      benchmark::DoNotOptimize(v.data());
-      break;
-    }
-    benchmark::ClobberMemory();
-  }
-}
-void BM_Kernel_ControlStep(benchmark::State &s) { kernelPart(s, KernelPart::ControlStep); }
-void BM_Kernel_Reduce(benchmark::State &s) { kernelPart(s, KernelPart::Reduce); }
-void BM_Kernel_TaskError(benchmark::State &s) { kernelPart(s, KernelPart::TaskError); }
-void BM_Kernel_Interaction(benchmark::State &s) { kernelPart(s, KernelPart::Interaction); }
-void BM_Kernel_GeneralizedInverse(benchmark::State &s) { kernelPart(s, KernelPart::GeneralizedInverse); }
-void BM_Kernel_PseudoInverseFromGeneralized(benchmark::State &s) { kernelPart(s, KernelPart::PseudoInverse); }
-void BM_Kernel_LawProduct(benchmark::State &s) { kernelPart(s, KernelPart::Law); }
-
 // ---------------------------------------------------------------- part 1: stability analysis
-// The runner's criterion at each control step: true reduced model (true extrinsics, noise-free
-// readings, true n_T), true L_e (eq. (7)/(10)), M = L_e x the inverse used (eq. (14), (28)-(29)),
-// Gershgorin analysis of its symmetric part (eq. (16)-(18)) and the true task error.
+// The runner's criterion at each control step, by the public call it uses
+// (vpProximityStability::evaluate): true reduced model (true extrinsics, noise-free readings,
+// true n_T), true L_e (eq. (7)/(10)), M = L_e x the inverse used (eq. (14), (28)-(29)), Gershgorin
+// analysis of its symmetric part (eq. (16)-(18)); then the true task error (eq. (6)/(9)).
 struct StabilityInputs {
-  std::vector<K::VecN> deltaTrue;
-  std::vector<K::Vec3> nTrue;
-  std::vector<K::Mat63> inverse;  // the inverse used by a task on a perturbed (estimated) array
-  K::VecN deltaStar;
+  std::vector<vpColVector> deltaTrue;
+  std::vector<vpColVector> nTrue;
+  std::vector<vpProximity::Mat63> inverse;  // the inverse used by a task on a perturbed (estimated) array
+  vpColVector deltaStar;
 };
 const StabilityInputs &stabilityInputsOf(bool redundant)
 {
@@ -193,15 +126,11 @@ const StabilityInputs &stabilityInputsOf(bool redundant)
     vpColVector v(6);
     for (const vpControlInput &x : inputsOf(redundant)) {
       task.computeControlLaw(x.delta, x.eN_T, v);
-      K::VecN d(static_cast<Eigen::Index>(x.delta.size()));
-      for (unsigned int j = 0; j < x.delta.size(); ++j) d[j] = x.delta[j];
-      s.deltaTrue.push_back(d);
-      s.nTrue.emplace_back(x.eN_T[0], x.eN_T[1], x.eN_T[2]);
+      s.deltaTrue.push_back(x.delta);
+      s.nTrue.push_back(x.eN_T);
       s.inverse.push_back(task.inverse());
     }
-    const vpColVector ds = a.desiredReadings(kDesiredDistance);
-    s.deltaStar.resize(static_cast<Eigen::Index>(ds.size()));
-    for (unsigned int j = 0; j < ds.size(); ++j) s.deltaStar[j] = ds[j];
+    s.deltaStar = a.desiredReadings(kDesiredDistance);
     made[redundant ? 1 : 0] = true;
   }
   return s;
@@ -210,50 +139,25 @@ const StabilityInputs &stabilityInputsOf(bool redundant)
 void stability(benchmark::State &state, bool redundant)
 {
   const StabilityInputs &in = stabilityInputsOf(redundant);
-  const K::Geometry &g = arrayOf(redundant).geometry();
-  K::Reduced r;
-  K::Mat36 L;
-  K::Gershgorin gersh;
-  K::Vec3 eTrue;
+  const vpProximityArray &trueArray = arrayOf(redundant);
+  vpProximityStabilityWorkspace ws;
+  vpProximity::Vec3 eTrue;
   unsigned int i = 0;
   for (auto _ : state) {
     const unsigned int k = i++ & (kInputs - 1);
-    if (K::reduce(g, in.deltaTrue[k], in.nTrue[k], r) != K::Status::Ok) {
+    if (vpProximityStability::evaluate(trueArray, in.deltaTrue[k], in.nTrue[k], in.inverse[k], ws) !=
+        vpProximityStability::OK) {
       state.SkipWithError("degenerate input");
       break;
     }
-    K::interaction(r, L);
-    const K::Mat3 M = L * in.inverse[k];
-    K::gershgorin(M, gersh);
-    K::taskError(g, in.deltaTrue[k], in.deltaStar, eTrue);
-    benchmark::DoNotOptimize(gersh.criterion);
+    trueArray.error(in.deltaTrue[k], in.deltaStar, eTrue);
+    benchmark::DoNotOptimize(ws.analysis.criterion);
     benchmark::DoNotOptimize(eTrue.data());
     benchmark::ClobberMemory();
   }
 }
 void BM_Stability_Minimal(benchmark::State &s) { stability(s, false); }
 void BM_Stability_Redundant(benchmark::State &s) { stability(s, true); }
-
-void BM_Gershgorin3x3(benchmark::State &state)
-{
-  const StabilityInputs &in = stabilityInputsOf(false);
-  const K::Geometry &g = arrayOf(false).geometry();
-  std::vector<K::Mat3> Ms;
-  for (int k = 0; k < kInputs; ++k) {
-    K::Reduced r;
-    K::Mat36 L;
-    K::reduce(g, in.deltaTrue[static_cast<std::size_t>(k)], in.nTrue[static_cast<std::size_t>(k)], r);
-    K::interaction(r, L);
-    Ms.push_back(L * in.inverse[static_cast<std::size_t>(k)]);
-  }
-  K::Gershgorin gersh;
-  unsigned int i = 0;
-  for (auto _ : state) {
-    K::gershgorin(Ms[i++ & (kInputs - 1)], gersh);
-    benchmark::DoNotOptimize(gersh.criterion);
-    benchmark::ClobberMemory();
-  }
-}
 }  // namespace
 
 BENCHMARK(BM_ControlStep_Ours_Minimal);
@@ -265,14 +169,6 @@ BENCHMARK(BM_ControlStep_vpServo_Redundant);
 BENCHMARK(BM_ControlStep_vpServoGeneric_Minimal);
 BENCHMARK(BM_ControlStep_vpServoGeneric_Redundant);
 BENCHMARK(BM_Svd_PseudoInverse_3x6);
-BENCHMARK(BM_Kernel_ControlStep);
-BENCHMARK(BM_Kernel_Reduce);
-BENCHMARK(BM_Kernel_TaskError);
-BENCHMARK(BM_Kernel_Interaction);
-BENCHMARK(BM_Kernel_GeneralizedInverse);
-BENCHMARK(BM_Kernel_PseudoInverseFromGeneralized);
-BENCHMARK(BM_Kernel_LawProduct);
-BENCHMARK(BM_Gershgorin3x3);
 BENCHMARK(BM_Stability_Minimal);
 BENCHMARK(BM_Stability_Redundant);
 

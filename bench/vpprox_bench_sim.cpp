@@ -23,7 +23,7 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
 
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityStability.h>
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/vpServoProximity.h>
 #include <visp_proximity/sim/vpPandaModel.h>
@@ -40,7 +40,6 @@
 #include "vpBenchBareBullet.h"
 #include "vpBenchControl.h"
 
-namespace K = vpProximityKernel;
 
 namespace
 {
@@ -94,9 +93,7 @@ struct Scene {
     tMfCheck = vpHomogeneousMatrix(vpTranslationVector(0.0, 0.0, 1.0), vpRotationMatrix()) * fMt.inverse();
     if (!sensors.read(robot) || !sensors.read(robot)->allHit())
       throw std::runtime_error("bench scene: a sensor does not see the target");
-    deltaStarK.resize(static_cast<Eigen::Index>(array.size()));
-    const vpColVector ds = array.desiredReadings(vpprox_bench::kDesiredDistance);
-    for (unsigned i = 0; i < array.size(); ++i) deltaStarK[i] = ds[i];
+    deltaStar = array.desiredReadings(vpprox_bench::kDesiredDistance);
   }
   static vpRobotPandaSimParams paramsWith(int iterations, bool contact)
   {
@@ -110,7 +107,7 @@ struct Scene {
   vpRobotPandaSim robot;
   vpSimProximitySensors sensors;
   vpServoProximity task;
-  K::VecN deltaStarK;
+  vpColVector deltaStar;
   vpHomogeneousMatrix tMfCheck;  // F_f in the frame of the board used by the collision check
   vpPlane fPlane;                 // the board's plane in F_0
 };
@@ -118,16 +115,13 @@ struct Scene {
 // ---- the pieces of one control step of the runner, as functions shared by the benchmarks ----
 struct ControlScratch {
   vpColVector delta, deltaTrue, nT{vpColVector(3)}, v{vpColVector(6, 0.0)}, q{vpColVector(7)};
-  K::VecN deltaTrueK;
-  K::Reduced trueReduced;
-  K::Mat36 Ltrue;
-  K::Gershgorin gersh;
-  K::Vec3 eTrue;
+  vpProximityStabilityWorkspace stab;
+  vpProximity::Vec3 eTrue;
   double row[3 * 16 + 64];
   vpSceneSnapshot snap;
   vpHomogeneousMatrix fMe;  // of the control period (targetNormal), reused by logRow
   vpThetaUVector tu;
-  explicit ControlScratch(unsigned n) : delta(n), deltaTrue(n), deltaTrueK(n) {}
+  explicit ControlScratch(unsigned n) : delta(n), deltaTrue(n) {}
 };
 
 bool readSensors(Scene &s, ControlScratch &c)
@@ -137,7 +131,6 @@ bool readSensors(Scene &s, ControlScratch &c)
   for (unsigned i = 0; i < s.array.size(); ++i) {
     c.delta[i] = *scan->readings[i].measured;
     c.deltaTrue[i] = *scan->readings[i].trueDistance;
-    c.deltaTrueK[i] = c.deltaTrue[i];
   }
   return true;
 }
@@ -151,13 +144,9 @@ void targetNormal(Scene &s, ControlScratch &c)
 void control(Scene &s, ControlScratch &c) { s.task.computeControlLaw(c.delta, c.nT, c.v); }  // case I: n^ = n
 void stabilityCriterion(Scene &s, ControlScratch &c)
 {
-  const K::Vec3 n(c.nT[0], c.nT[1], c.nT[2]);
-  if (K::reduce(s.array.geometry(), c.deltaTrueK, n, c.trueReduced) != K::Status::Ok)
+  if (vpProximityStability::evaluate(s.array, c.deltaTrue, c.nT, s.task, c.stab) != vpProximityStability::OK)
     throw std::runtime_error("bench: degenerate true model");
-  K::interaction(c.trueReduced, c.Ltrue);
-  const K::Mat3 M = c.Ltrue * s.task.inverse();
-  K::gershgorin(M, c.gersh);
-  K::taskError(s.array.geometry(), c.deltaTrueK, s.deltaStarK, c.eTrue);
+  s.array.error(c.deltaTrue, s.deltaStar, c.eTrue);
 }
 #ifdef VPPROX_BENCH_RUNCASE
 // Step 6 of the runner: the arm's capsules against the board (geometric, vpSimBoard::firstCapsuleTouching).
@@ -174,7 +163,7 @@ void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
   const vpHomogeneousMatrix &fMe = c.fMe;
   c.tu.buildFrom(fMe);
   const vpThetaUVector &tu = c.tu;
-  const K::Vec3 &e = s.task.e();
+  const vpProximity::Vec3 &e = s.task.e();
   const unsigned N = s.array.size();
   int k = 0;
   c.row[k++] = t;
@@ -185,8 +174,8 @@ void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
   for (unsigned i = 0; i < N; ++i) c.row[k++] = c.deltaTrue[i];
   for (unsigned i = 0; i < 3; ++i) c.row[k++] = c.nT[i];
   for (unsigned i = 0; i < 3; ++i) c.row[k++] = c.nT[i];
-  c.row[k++] = c.gersh.criterion;
-  c.row[k++] = c.gersh.lambdaMin;
+  c.row[k++] = c.stab.criterion();
+  c.row[k++] = c.stab.lambdaMin();
   for (unsigned i = 0; i < 7; ++i) c.row[k++] = c.q[i];
   for (unsigned i = 0; i < 3; ++i) c.row[k++] = fMe[i][3];
   for (unsigned i = 0; i < 3; ++i) c.row[k++] = tu[i];
@@ -293,7 +282,7 @@ void BM_SimControlAndStability(benchmark::State &state)
   for (auto _ : state) {
     control(s, c);
     stabilityCriterion(s, c);
-    benchmark::DoNotOptimize(c.gersh.criterion);
+    benchmark::DoNotOptimize(c.stab.analysis.criterion);
   }
 }
 BENCHMARK(BM_SimControlAndStability)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);

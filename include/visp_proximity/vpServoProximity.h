@@ -18,7 +18,7 @@
 #include <visp_proximity/vpProximityTypes.h>
 // Not needed by this header (it uses vpProximityTypes.h only). Kept while src/casestudy/vpClosedLoop.cpp
 // still calls the kernel through this include; remove the line once it calls vpProximityStability::evaluate.
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include <visp_proximity/vpProximityTypes.h>
 
 /*!
   \class vpServoProximity

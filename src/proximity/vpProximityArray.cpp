@@ -10,7 +10,7 @@
 #include <visp3/core/vpMath.h>
 
 #include <visp_proximity/vpProximityException.h>
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 
 #include "vpProximityErrors.h"
 

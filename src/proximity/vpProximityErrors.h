@@ -1,7 +1,7 @@
 // Internal (not installed): turns a kernel Status into a vpProximityException with a clear message.
 #pragma once
 
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 
 namespace vpproxdetail
 {

@@ -1,6 +1,6 @@
 // Allocation-free kernels of the proximity servo (Thomas & Chaumette, RA-L 2023).
 // Every quantity is expressed in F_E. Indices i+ / i- are circular on {0, 1, 2}.
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 
 #include <cmath>
 #include <type_traits>

@@ -26,7 +26,7 @@
 #include <sstream>
 
 #include <visp_proximity/vpProximityException.h>
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 
 #include "vpProximityErrors.h"
 

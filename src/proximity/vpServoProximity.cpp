@@ -9,7 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <visp_proximity/vpProximityException.h>
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 
 #include "vpProximityErrors.h"
 

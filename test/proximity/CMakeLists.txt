@@ -13,3 +13,7 @@ vpprox_add_gtest(test_proximity_plane_estimator SOURCES testProximityPlaneEstima
 if(VPPROX_SANITIZE)
   target_compile_definitions(test_proximity_plane_estimator PRIVATE VPPROX_NO_MALLOC_HOOK)  # ASan owns malloc
 endif()
+# White-box tests of the fixed-size kernels behind the servo library (a private header of src/proximity).
+foreach(t test_proximity_stability test_proximity_noalloc test_proximity_kernel)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src/proximity)
+endforeach()

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 #include <visp_proximity/vpProximityArray.h>
 
 #include "vpProxTestUtils.h"

@@ -8,7 +8,7 @@
 
 #include <visp_proximity/vpProximityException.h>
 #include <visp_proximity/vpProximityStability.h>
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 
 #include "vpProxTestUtils.h"
 

@@ -8,7 +8,7 @@
 #include <memory>
 #include <new>
 
-#include <visp_proximity/detail/vpProximityKernel.h>
+#include "vpProximityKernel.h"
 #include <visp_proximity/vpProximityStability.h>
 #include <visp_proximity/vpServoProximity.h>
 

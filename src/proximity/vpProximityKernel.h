@@ -1,8 +1,8 @@
 /*!
   \file vpProximityKernel.h
-  \brief Allocation-free fixed-size Eigen kernels behind the public classes (internal API: used by
-  vpServoProximity, vpProximityStability, vpProximityArray, the simulator and the benchmarks; no
-  public header includes it).
+  \brief Allocation-free fixed-size Eigen kernels behind the public classes: private to the servo
+  library (src/proximity: vpServoProximity, vpProximityStability, vpProximityArray,
+  vpProximityPlaneEstimator) and its white-box tests; not installed, no public header includes it.
 
   Every function cites the equation of Thomas & Chaumette (RA-L 2023) it implements. All
   vectors are expressed in F_E. No function allocates on the heap. The types and thresholds are
