@@ -120,6 +120,62 @@ def normal_readings_section(res):
     return out
 
 
+VARIANTS = (
+    ("joint_velocities", "`control.command: joint_velocities`: the law outputs joint velocities (J = L_e eJe, "
+     "vpServo's EYEINHAND_L_cVe_eJe), held for one control period"),
+    ("joint_limits", "the same plus `control.secondary_task: joint_limits`: ViSP's joint-limit avoidance "
+     "projected in the null space of J"),
+    ("ik_max_margin", "`robot.ik_seed: max_margin`: the initial joints with the largest joint-limit margin among "
+     "the inverse-kinematics solutions from q0 and 24 fixed seeds (twist command, as the paper)"),
+)
+
+
+def variants_section(res, summary):
+    """The 16 runs under the choices the paper leaves open (scripts/joint_space.sh)."""
+    base = os.path.join(res, "variants")
+    if not os.path.isdir(base):
+        return []
+    got = {}
+    for name, _ in VARIANTS:
+        path = os.path.join(base, name, "summary.csv")
+        if os.path.exists(path):
+            with open(path, newline="") as f:
+                got[name] = {(int(r["case"]), r["array"], r["law"]): r for r in csv.DictReader(f)}
+    if not got:
+        return []
+    out = ["## Beyond the paper: joint-space command, joint-limit avoidance, the initial joints", "",
+           "`scripts/joint_space.sh` runs the 16 cases under each choice below, everything else as "
+           "`config/paper.yaml`. Each cell: status (min criterion). In joint space the criterion is that of "
+           "M = L_e(true) W J^-1, W = eJe, J^-1 the law's inverse of J (the secondary task's term is not a function "
+           "of e and is left out).", ""]
+    out += [f"- `{name}`: {text}" for name, text in VARIANTS if name in got] + [""]
+    names = [n for n, _ in VARIANTS if n in got]
+    out += ["| case | array | law | paper (twist) | " + " | ".join(f"`{n}`" for n in names) + " |",
+            "|---|---|---|---|" + "---|" * len(names)]
+
+    def cell(r):
+        if r is None:
+            return "not run"
+        return f"{r['status']} ({fmt(float(r['min_criterion'] or 'nan'))})"
+    for key in sorted(set(summary) | set(k for g in got.values() for k in g)):
+        out.append(f"| {key[0]} | {key[1]} | {key[2]} | {cell(summary.get(key))} | " +
+                   " | ".join(cell(got[n].get(key)) for n in names) + " |")
+    out.append("")
+    if "ik_max_margin" in got:
+        same = 0
+        total = 0
+        for key in summary:
+            a = os.path.join(res, f"case{key[0]}-{key[1]}-{key[2]}.csv")
+            b = os.path.join(base, "ik_max_margin", f"case{key[0]}-{key[1]}-{key[2]}.csv")
+            if os.path.exists(a) and os.path.exists(b):
+                total += 1
+                with open(a, "rb") as fa, open(b, "rb") as fb:
+                    same += fa.read() == fb.read()
+        out += [f"`ik_max_margin`: {same} of {total} CSVs are byte-identical to the paper setting's "
+                "(identical when q0's own solution already has the largest margin among those found).", ""]
+    return out
+
+
 def parse_args(argv):
     p = argparse.ArgumentParser(
         prog="make_report.py",
@@ -253,6 +309,7 @@ def main(argv=None):
             out += [line.rstrip() for line in f if not line.startswith("vpprox_stability_map:")]
         out += ["```", "", "![stability_map.png](figures/stability_map.png)", ""]
     out += normal_readings_section(res)
+    out += variants_section(res, summary)
     notes = os.path.join(root, "docs", "differences.md")
     if os.path.exists(notes):
         out += ["## Differences from the paper and their likely causes", ""]

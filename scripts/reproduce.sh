@@ -20,6 +20,7 @@ render_opt=()
 [ -n "${VIDEO:-}" ] && render_opt+=(--video "$VIDEO")
 "$BUILD_DIR/apps/vpprox_case" --all --config "$root/config/paper.yaml" --output "$RESULTS" "${render_opt[@]}"
 BUILD_DIR="$BUILD_DIR" "$root/scripts/normal_readings.sh" "$RESULTS"
+BUILD_DIR="$BUILD_DIR" "$root/scripts/joint_space.sh" "$RESULTS"
 "$BUILD_DIR/apps/vpprox_stability_map" --config "$root/config/paper.yaml" --output "$RESULTS" | tee "$RESULTS/stability_map.txt"
 if [ "${SWEEPS:-1}" = 1 ]; then  # the convergence-domain sweeps of config/sweeps/ (about 2 min on 2 cores)
   BUILD_DIR="$BUILD_DIR" RESULTS="$RESULTS/sweeps" "$root/scripts/sweeps.sh"

@@ -183,8 +183,8 @@ vpCaseDefinition readCase(const Reader &R, const YAML::Node &n, const std::strin
 
 void readControl(const Reader &R, MapView &root, vpCaseConfig &cfg)
 {
-  MapView m(R, root.req("control", "a map {lambda, laws, period_s, duration_s, interaction}"), "control",
-            {"lambda", "laws", "period_s", "duration_s", "interaction"});
+  MapView m(R, root.req("control", "a map {lambda, laws, period_s, duration_s, interaction, command, secondary_task}"),
+            "control", {"lambda", "laws", "period_s", "duration_s", "interaction", "command", "secondary_task"});
   cfg.control.lambda = readNumber(R, m.req("lambda", gt(0).text()), "control.lambda", gt(0.0));
   const std::vector<std::string> lawNames = {"classical", "new"};
   const YAML::Node laws = m.get("laws");
@@ -210,6 +210,22 @@ void readControl(const Reader &R, MapView &root, vpCaseConfig &cfg)
     // CURRENT / DESIRED); a mean of both is not offered by the task class, so it is not accepted.
     const std::string s = readEnum(R, inter, "control.interaction", {"current", "desired"});
     cfg.control.interaction = s == "current" ? vpCaseInteraction::current : vpCaseInteraction::desired;
+  }
+  const YAML::Node command = m.get("command");
+  if (command.IsDefined())
+    cfg.control.command = readEnum(R, command, "control.command", {"twist", "joint_velocities"}) == "twist"
+                            ? vpCaseCommand::twist
+                            : vpCaseCommand::joint_velocities;
+  const YAML::Node secondary = m.get("secondary_task");
+  if (secondary.IsDefined()) {
+    cfg.control.secondary_task = readEnum(R, secondary, "control.secondary_task", {"none", "joint_limits"}) == "none"
+                                   ? vpCaseSecondaryTask::none
+                                   : vpCaseSecondaryTask::joint_limits;
+    // A secondary task lives in the joint space left free by the proximity task.
+    if (cfg.control.secondary_task != vpCaseSecondaryTask::none && cfg.control.command != vpCaseCommand::joint_velocities)
+      R.fail(secondary, "control.secondary_task",
+             "value '" + secondary.Scalar() + "' needs control.command: joint_velocities (the secondary task is "
+             "projected in the null space of the joint-space task)");
   }
 }
 
@@ -243,8 +259,8 @@ void readScene(const Reader &R, MapView &root, vpCaseConfig &cfg)
 
 void readRobot(const Reader &R, MapView &root, vpCaseConfig &cfg)
 {
-  MapView m(R, root.req("robot", "a map {model_file, q0_rad, mount, physics_dt_s, solver_iterations}"), "robot",
-            {"model_file", "q0_rad", "mount", "physics_dt_s", "solver_iterations"});
+  MapView m(R, root.req("robot", "a map {model_file, q0_rad, mount, physics_dt_s, solver_iterations, ik_seed}"), "robot",
+            {"model_file", "q0_rad", "mount", "physics_dt_s", "solver_iterations", "ik_seed"});
   cfg.robot.model_file = readString(R, m.req("model_file", "a path relative to the repository"), "robot.model_file",
                                     "a path of 1 to 4096 characters, relative to the repository", 4096, false);
   const YAML::Node q0 = m.req("q0_rad", "7 joint values (rad) within the Panda limits");
@@ -262,6 +278,10 @@ void readRobot(const Reader &R, MapView &root, vpCaseConfig &cfg)
     readNumber(R, m.req("physics_dt_s", openClosed(0, 0.01).text()), "robot.physics_dt_s", openClosed(0.0, 0.01));
   cfg.robot.solver_iterations = static_cast<int>(
     readInteger(R, m.req("solver_iterations", "an integer in [1, 1000]"), "robot.solver_iterations", 1, 1000));
+  const YAML::Node ikSeed = m.get("ik_seed");
+  if (ikSeed.IsDefined())
+    cfg.robot.ik_seed =
+      readEnum(R, ikSeed, "robot.ik_seed", {"q0", "max_margin"}) == "q0" ? vpCaseIkSeed::q0 : vpCaseIkSeed::max_margin;
 }
 
 void readStop(const Reader &R, MapView &root, vpCaseConfig &cfg)

@@ -2,6 +2,7 @@
 #include <casestudy/vpCasePlant.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include <visp_proximity/sim/vpSimKinematicEndEffector.h>
 
@@ -59,6 +60,24 @@ public:
       m_robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, *v);
     else
       m_robot.setVelocity(vpRobot::JOINT_STATE, m_zero);
+    return steps(nSteps, checkFaults);
+  }
+  std::optional<vpCaseStop> runJoints(const vpColVector &qdot, int nSteps, bool checkFaults) override
+  {
+    m_robot.setVelocity(vpRobot::JOINT_STATE, qdot);
+    return steps(nSteps, checkFaults);
+  }
+  void get_eJe(vpMatrix &eJe) const override { eJe = m_robot.get_eJe(); }
+  void getJointLimits(vpColVector &qMin, vpColVector &qMax) const override
+  {
+    qMin = m_robot.getJointMin();
+    qMax = m_robot.getJointMax();
+  }
+  void fillSnapshot(vpSceneSnapshot &snap) const override { m_robot.fillSnapshot(snap); }
+
+private:
+  std::optional<vpCaseStop> steps(int nSteps, bool checkFaults)
+  {
     for (int s = 0; s < nSteps; ++s) {
       m_robot.step();
       m_sensors.update(m_robot);
@@ -74,9 +93,6 @@ public:
     }
     return std::nullopt;
   }
-  void fillSnapshot(vpSceneSnapshot &snap) const override { m_robot.fillSnapshot(snap); }
-
-private:
   vpRobotPandaSim m_robot;
   std::function<void(const vpRobotPandaSim &)> m_observer;
   vpColVector m_zero;
@@ -98,6 +114,16 @@ public:
   const vpSimSensorPlatform &platform() const override { return m_ee; }
   bool hasJoints() const override { return false; }
   void getJoints(vpColVector &) const override {}
+  // No joints: vpClosedLoop refuses a joint-space command on this plant before any step.
+  std::optional<vpCaseStop> runJoints(const vpColVector &, int, bool) override
+  {
+    throw std::logic_error("vpCasePlant kinematic: no joints to command");
+  }
+  void get_eJe(vpMatrix &) const override { throw std::logic_error("vpCasePlant kinematic: no robot Jacobian"); }
+  void getJointLimits(vpColVector &, vpColVector &) const override
+  {
+    throw std::logic_error("vpCasePlant kinematic: no joints");
+  }
   std::optional<vpCaseStop> run(const vpColVector *v, int nSteps, bool checkFaults) override
   {
     m_ee.setVelocity(v ? *v : m_zero);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <visp3/core/vpRxyzVector.h>
 #include <visp3/core/vpTranslationVector.h>
@@ -15,6 +16,44 @@
 namespace
 {
 constexpr double kDeg = M_PI / 180.0;
+
+// Smallest distance of a joint to one of its limits, as a fraction of that joint's range.
+double jointLimitMargin(const vpColVector &q, const vpColVector &qMin, const vpColVector &qMax)
+{
+  double m = 0.5;
+  for (unsigned int j = 0; j < q.size(); ++j)
+    m = std::min(m, std::min(q[j] - qMin[j], qMax[j] - q[j]) / (qMax[j] - qMin[j]));
+  return m;
+}
+
+// robot.ik_seed: max_margin. The inverse kinematics of the initial pose from q0 and from 24 seeds
+// drawn once (std::mt19937, seed 1) uniformly in the inner 80 % of each joint's range; among the
+// solutions reached, the one with the largest joint-limit margin (the first on a tie, q0's first).
+// One rule for every case, set before any run: it depends on the pose and the model only.
+bool maxMarginInverseKinematics(const vpPandaModel &model, const vpHomogeneousMatrix &flMe,
+                                const vpHomogeneousMatrix &fMe, const vpColVector &q0, vpColVector &best)
+{
+  const vpColVector qMin = model.getQMin(), qMax = model.getQMax();
+  std::vector<vpColVector> seeds{q0};
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> U(0.1, 0.9);
+  for (int k = 0; k < 24; ++k) {
+    vpColVector s(7);
+    for (unsigned int j = 0; j < 7; ++j) s[j] = qMin[j] + U(rng) * (qMax[j] - qMin[j]);
+    seeds.push_back(s);
+  }
+  double bestMargin = -1.0;
+  vpColVector q;
+  for (const vpColVector &seed : seeds)
+    if (model.inverseKinematics(flMe, fMe, seed, q)) {
+      const double m = jointLimitMargin(q, qMin, qMax);
+      if (m > bestMargin) {
+        bestMargin = m;
+        best = q;
+      }
+    }
+  return bestMargin >= 0.0;
+}
 }  // namespace
 
 vpProximityArray vpCaseScene::makeArray(const vpCaseArrayConfig &array, const std::vector<vpCaseSensorExtrinsics> &ext)
@@ -94,7 +133,12 @@ vpCaseScene::vpCaseScene(const vpCaseConfig &cfg, bool withRobot)
   if (!withRobot) return;
   vpColVector seed(7);
   for (int j = 0; j < 7; ++j) seed[j] = cfg.robot.q0_rad[j];
-  if (!m_model->inverseKinematics(m_flMe, m_fMe_initial, seed, m_q0))
+  const bool reached = cfg.robot.ik_seed == vpCaseIkSeed::q0
+                         ? m_model->inverseKinematics(m_flMe, m_fMe_initial, seed, m_q0)
+                         : maxMarginInverseKinematics(*m_model, m_flMe, m_fMe_initial, seed, m_q0);
+  if (!reached)
     throw vpConfigError(cfg.source_name + ": keys 'initial.*' / 'robot.q0_rad': the initial pose of F_E is not "
-                        "reachable within the joint limits from the seed q0 (inverse kinematics did not converge)");
+                        "reachable within the joint limits from the seed q0" +
+                        std::string(cfg.robot.ik_seed == vpCaseIkSeed::q0 ? "" : " nor from the 24 seeds of robot.ik_seed: max_margin") +
+                        " (inverse kinematics did not converge)");
 }

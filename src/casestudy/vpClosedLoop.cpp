@@ -59,6 +59,11 @@ struct vpClosedLoop::Impl {
   bool over{false}, stopped{false};
 
   vpColVector delta, deltaTrue, nT, nHat, v, q;
+  // Joint-space command (control.command: joint_velocities): eJe, the law's q_dot, the secondary
+  // task's term and the joint limits it keeps away from.
+  const bool jointSpace;
+  vpMatrix eJe;
+  vpColVector qdot, qdot2, qMin, qMax;
   vpHomogeneousMatrix fMe;  // refilled in place at each control step
   vpThetaUVector tu;
   vpProximityStabilityWorkspace stab;
@@ -72,9 +77,11 @@ struct vpClosedLoop::Impl {
     : cfg(c), spec(s), trueArray(vpCaseScene::makeArray(c, s.array)), estArray(vpCaseScene::makeArray(c, s.array, s.caseId)),
       N(trueArray.size()), scene(c, s.plant == vpCasePlantKind::bullet),
       plant(vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)), task(estArray), fNormal(column(scene.fMt(), 2)),
-      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7)
+      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7),
+      jointSpace(c.control.command == vpCaseCommand::joint_velocities), qdot(7, 0.0), qdot2(7, 0.0)
   {
   }
+  bool law(double t);
 
   void stop(vpRunStatus st, const std::string &why)
   {
@@ -112,6 +119,12 @@ vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : m(s
                                                                                           : vpServoProximity::CURRENT);
   I.deltaStar = I.trueArray.desiredReadings(cfg.desired_distance_m);
   I.task.setDesiredReadings(I.deltaStar);
+  if (I.jointSpace) {
+    if (!I.plant->hasJoints())
+      throw vpConfigError(cfg.source_name + ": key 'control.command': joint_velocities needs a plant with joints "
+                          "(--plant bullet); the kinematic plant only executes twists");
+    I.plant->getJointLimits(I.qMin, I.qMax);
+  }
 
   // The readings at the start must all hit the target: otherwise the configuration is wrong,
   // and nothing is written.
@@ -227,22 +240,16 @@ bool vpClosedLoop::Impl::controlStep()
   }
 
   // 3. Control law (eq. 12 or 20) on the estimated model with the measured readings.
-  try {
-    task.computeControlLaw(delta, nHat, v);
-  } catch (const vpProximityException &ex) {
-    // l ~ 0 (eq. 21): singular; a sensor axis parallel to / facing away from the estimated plane:
-    // the target is lost for the model; anything else is a non-finite or invalid quantity.
-    const int code = ex.getCode();
-    const vpRunStatus st = code == vpProximityException::degenerateGeometry ? vpRunStatus::Singular
-                           : code == vpProximityException::sensorNotFacing  ? vpRunStatus::TargetLost
-                                                                            : vpRunStatus::NonFinite;
-    stop(st, std::string("control law at t = ") + std::to_string(t) + " s: " + ex.getStringMessage());
-    return false;
-  }
+  if (!law(t)) return false;
   // 4. Criterion: closed-loop matrix of the law in use, true L_e times the inverse used (eq. 14,
   //    28-29), and its Gershgorin criterion (eq. 16-18). The true L_e is singular when |l| of eq. (21)
-  //    is below the library's relative threshold (the true hit points collinear).
-  switch (vpProximityStability::evaluate(trueArray, deltaTrue, nT, task, stab)) {
+  //    is below the library's relative threshold (the true hit points collinear). In joint space the
+  //    inverse used is the twist per unit error W J^-1 of the last step (the secondary task's term
+  //    is left out: it is not a function of e).
+  const vpProximityStability::Status st =
+    jointSpace ? vpProximityStability::evaluate(trueArray, deltaTrue, nT, task.getCartesianInverse(), stab)
+               : vpProximityStability::evaluate(trueArray, deltaTrue, nT, task, stab);
+  switch (st) {
   case vpProximityStability::OK: break;
   case vpProximityStability::TRUE_SINGULAR:
     stop(vpRunStatus::Singular, "true interaction matrix singular (eq. 21: l = " + std::to_string(stab.lTrue) + ")" + at(t));
@@ -321,12 +328,49 @@ bool vpClosedLoop::Impl::controlStep()
   if (cfg.stop.end_on_convergence && heldBelow(t)) return false;
   if (k == nControl - 1) return false;  // the last row is logged; no command after it
 
-  // 8. The velocity of F_E in F_E, held by the plant for one control period.
-  if (const std::optional<vpCaseStop> fault = plant->run(&v, physicsPerControl, true)) {
+  // 8. The velocity of F_E in F_E (or the joint velocities), held by the plant for one control period.
+  if (const std::optional<vpCaseStop> fault = jointSpace ? plant->runJoints(qdot, physicsPerControl, true)
+                                                         : plant->run(&v, physicsPerControl, true)) {
     stop(fault->status, fault->message);
     return false;
   }
   return true;
+}
+
+// The law of step 3 on the estimated model and the measured readings: the twist v (eq. 12 or 20), or
+// in joint space q_dot = -lambda J^-1 e (+ the secondary task projected in the null space of J) and
+// the twist it gives, v = eJe q_dot. False when the run stops here.
+bool vpClosedLoop::Impl::law(double t)
+{
+  try {
+    if (!jointSpace) {
+      task.computeControlLaw(delta, nHat, v);
+      return true;
+    }
+    plant->get_eJe(eJe);
+    plant->getJoints(q);
+    task.set_eJe(eJe);
+    task.computeJointControlLaw(delta, nHat, qdot);
+    if (cfg.control.secondary_task == vpCaseSecondaryTask::joint_limits) {
+      task.computeJointLimitAvoidance(q, qdot, qMin, qMax, qdot2);
+      qdot += qdot2;
+    }
+    for (unsigned int r = 0; r < 6; ++r) {
+      double s = 0.0;
+      for (unsigned int j = 0; j < 7; ++j) s += eJe[r][j] * qdot[j];
+      v[r] = s;
+    }
+    return true;
+  } catch (const vpProximityException &ex) {
+    // l ~ 0 (eq. 21): singular; a sensor axis parallel to / facing away from the estimated plane:
+    // the target is lost for the model; anything else is a non-finite or invalid quantity.
+    const int code = ex.getCode();
+    const vpRunStatus st = code == vpProximityException::degenerateGeometry ? vpRunStatus::Singular
+                           : code == vpProximityException::sensorNotFacing  ? vpRunStatus::TargetLost
+                                                                            : vpRunStatus::NonFinite;
+    stop(st, std::string("control law at t = ") + std::to_string(t) + " s: " + ex.getStringMessage());
+    return false;
+  }
 }
 
 vpRunResult vpClosedLoop::finish()

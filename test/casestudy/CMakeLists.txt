@@ -27,3 +27,5 @@ target_compile_definitions(test_sweep PRIVATE VPPROX_SWEEP_EXE="$<TARGET_FILE:vp
                                               VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>"
                                               VPPROX_STABILITY_MAP_EXE="$<TARGET_FILE:vpprox_stability_map>")
 add_dependencies(test_sweep vpprox_sweep vpprox_case vpprox_stability_map)
+# The joint-space command, joint-limit avoidance and the inverse-kinematics seed rule (issue 16 item 3).
+vpprox_add_gtest(test_casestudy_joint_space TIMEOUT 120 SOURCES test_joint_space.cpp LIBS casestudy)

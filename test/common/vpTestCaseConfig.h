@@ -92,6 +92,8 @@ inline std::string configDifference(const vpCaseConfig &a, const vpCaseConfig &b
   d.eq("control.period_s", a.control.period_s, b.control.period_s);
   d.eq("control.duration_s", a.control.duration_s, b.control.duration_s);
   d.eq("control.interaction", static_cast<int>(a.control.interaction), static_cast<int>(b.control.interaction));
+  d.eq("control.command", static_cast<int>(a.control.command), static_cast<int>(b.control.command));
+  d.eq("control.secondary_task", static_cast<int>(a.control.secondary_task), static_cast<int>(b.control.secondary_task));
   d.eq("sensors.noise_amplitude_m", a.sensors.noise_amplitude_m, b.sensors.noise_amplitude_m);
   d.eq("sensors.max_range_m", a.sensors.max_range_m, b.sensors.max_range_m);
   d.eq("sensors.sampling_period_s", a.sensors.sampling_period_s, b.sensors.sampling_period_s);
@@ -113,6 +115,7 @@ inline std::string configDifference(const vpCaseConfig &a, const vpCaseConfig &b
   }
   d.eq("robot.physics_dt_s", a.robot.physics_dt_s, b.robot.physics_dt_s);
   d.eq("robot.solver_iterations", a.robot.solver_iterations, b.robot.solver_iterations);
+  d.eq("robot.ik_seed", static_cast<int>(a.robot.ik_seed), static_cast<int>(b.robot.ik_seed));
   d.eq("stop.convergence_threshold_m", a.stop.convergence_threshold_m, b.stop.convergence_threshold_m);
   d.eq("stop.convergence_hold_s", a.stop.convergence_hold_s, b.stop.convergence_hold_s);
   d.eq("stop.divergence_factor", a.stop.divergence_factor, b.stop.divergence_factor);
@@ -156,6 +159,8 @@ inline std::string configInvariantViolation(const vpCaseConfig &c)
   if (!(fin(c.stop.divergence_factor) && c.stop.divergence_factor > 1))
     return bad("stop.divergence_factor finite and > 1", c.stop.divergence_factor);
   if (!(c.robot.physics_dt_s > 0 && c.robot.physics_dt_s <= 0.01)) return bad("robot.physics_dt_s in (0, 0.01]", c.robot.physics_dt_s);
+  if (c.control.secondary_task != vpCaseSecondaryTask::none && c.control.command != vpCaseCommand::joint_velocities)
+    return "control.secondary_task needs control.command joint_velocities";
   if (c.arrays.empty()) return "arrays not empty";
   if (c.cases.empty()) return "cases not empty";
   for (const vpCaseArrayConfig &a : c.arrays) {

@@ -103,6 +103,19 @@ enum class vpCaseLaw { classical, newLaw };
 /*! Where the interaction matrix is evaluated (ViSP convention): at the current readings and
     normal estimate, or at the desired ones (vpServoProximity::CURRENT / DESIRED). */
 enum class vpCaseInteraction { current, desired };
+/*! What the law outputs: the twist of F_E (resolved into joint velocities by the robot at every
+    physics step, the paper's setting) or joint velocities computed by the law itself from the
+    robot Jacobian (vpServoProximity::computeJointControlLaw, as vpServo's EYEINHAND_L_cVe_eJe),
+    held for one control period. */
+enum class vpCaseCommand { twist, joint_velocities };
+/*! A secondary task in the null space of the proximity task (joint-space command only): none, or
+    joint-limit avoidance (vpServoProximity::computeJointLimitAvoidance, ViSP's formulation with
+    its default thresholds rho = 0.1, rho1 = 0.3, lambda_tune = 0.7). */
+enum class vpCaseSecondaryTask { none, joint_limits };
+/*! How the initial joint configuration is chosen among the inverse-kinematics solutions of the
+    initial pose: the one reached from robot.q0_rad, or the one with the largest joint-limit margin
+    among those reached from q0_rad and from a fixed set of seeds (vpCaseScene). */
+enum class vpCaseIkSeed { q0, max_margin };
 
 struct vpCaseControlConfig {
   double lambda{0.8};                //!< gain (> 0), Section IV
@@ -110,6 +123,8 @@ struct vpCaseControlConfig {
   double period_s{0.01};             //!< control period (s)
   double duration_s{10.0};           //!< length of one run (s)
   vpCaseInteraction interaction{vpCaseInteraction::current};
+  vpCaseCommand command{vpCaseCommand::twist};                    //!< optional key, default twist
+  vpCaseSecondaryTask secondary_task{vpCaseSecondaryTask::none};  //!< optional key, default none
 };
 
 struct vpCaseSensorsConfig {
@@ -137,6 +152,7 @@ struct vpCaseRobotConfig {
   double mount_rxyz_deg[3]{};   //!< flange->F_E rotation R = Rx Ry Rz (deg, vpRxyzVector convention)
   double physics_dt_s{0.001};   //!< physics step (s)
   int solver_iterations{50};    //!< constraint solver iterations per step
+  vpCaseIkSeed ik_seed{vpCaseIkSeed::q0}; //!< optional key, default q0
 };
 
 struct vpCaseStopConfig {

@@ -85,6 +85,13 @@ public:
       \p checkFaults, stops after the first step at which the robot reports a fault (a joint at its
       limit, a singular configuration) and returns it. */
   virtual std::optional<vpCaseStop> run(const vpColVector *v, int nSteps, bool checkFaults) = 0;
+  /*! Holds the joint velocities \p qdot (7, rad/s) for \p nSteps physics steps, as run() (only
+      when hasJoints()). */
+  virtual std::optional<vpCaseStop> runJoints(const vpColVector &qdot, int nSteps, bool checkFaults) = 0;
+  /*! The robot Jacobian eJe (6x7: the twist of F_E in F_E is eJe q_dot) and the joint position
+      limits (rad); only when hasJoints(). */
+  virtual void get_eJe(vpMatrix &eJe) const = 0;
+  virtual void getJointLimits(vpColVector &qMin, vpColVector &qMax) const = 0;
   /*! Time, fMe, the capsules of what can touch the board (the arm and the array's body), the
       board's corners; rays cleared. */
   virtual void fillSnapshot(vpSceneSnapshot &snap) const = 0;
