@@ -7,7 +7,7 @@ PACKAGES=(
   libvisp-dev libeigen3-dev libopencv-dev
   libbullet-dev libbullet-extras-dev
   libyaml-cpp-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
