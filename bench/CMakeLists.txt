@@ -46,9 +46,9 @@ if(VPPROX_BUILD_TESTS)
 endif()
 
 # Issue 20: the peer a user would pick instead, MuJoCo (Debian's libmujoco-dev, installed by
-# scripts/setup.sh). Optional: without it everything above still builds. test_bench_mujoco checks
-# that both engines simulate the same system (forward kinematics, rangefinder readings, case I
-# joint trajectories).
+# scripts/setup.sh). Optional: without it everything above still builds. vpprox_bench_peer times
+# Bullet (ours) and MuJoCo side by side; test_bench_mujoco checks first that both simulate the
+# same system (forward kinematics, rangefinder readings, case I joint trajectories).
 set(_vpprox_mujoco "")
 find_package(mujoco QUIET)
 if(TARGET mujoco::mujoco)
@@ -75,17 +75,23 @@ else()
 endif()
 get_target_property(_vpprox_cs_sources2 casestudy SOURCES)
 if(_vpprox_mujoco AND "vpClosedLoop.cpp" IN_LIST _vpprox_cs_sources2)
-  message(STATUS "bench: MuJoCo found, the MuJoCo baseline is built")
+  message(STATUS "bench: MuJoCo found, the MuJoCo baseline and vpprox_bench_peer are built")
   add_library(vpprox_bench_mujoco STATIC vpBenchMujoco.cpp vpBenchMujocoLoop.cpp)
   target_link_libraries(vpprox_bench_mujoco PUBLIC casestudy sim proximity ${_vpprox_mujoco})
   target_include_directories(vpprox_bench_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/casestudy/include)
   vpprox_set_warnings(vpprox_bench_mujoco)
 
+  add_executable(vpprox_bench_peer vpprox_bench_peer.cpp vpBenchBareBullet.cpp)
+  target_link_libraries(vpprox_bench_peer PRIVATE vpprox_bench_mujoco casestudy sim proximity PkgConfig::BULLET benchmark::benchmark)
+  target_compile_definitions(vpprox_bench_peer PRIVATE VPPROX_DATA_DIR="${VPPROX_DATA_DIR}" VPPROX_CONFIG_DIR="${VPPROX_CONFIG_DIR}")
+  vpprox_set_warnings(vpprox_bench_peer)
   if(VPPROX_BUILD_TESTS AND COMMAND vpprox_add_gtest)
     find_package(GTest REQUIRED)
     include(GoogleTest)
     vpprox_add_gtest(test_bench_mujoco SOURCES test_bench_mujoco.cpp LIBS vpprox_bench_mujoco casestudy sim)
+    add_test(NAME bench_peer_smoke COMMAND vpprox_bench_peer --benchmark_min_time=0.01 "--benchmark_filter=Step")
+    set_tests_properties(bench_peer_smoke PROPERTIES TIMEOUT 120)
   endif()
 else()
-  message(STATUS "bench: no MuJoCo (libmujoco-dev), the MuJoCo baseline is not built")
+  message(STATUS "bench: no MuJoCo (libmujoco-dev), the MuJoCo baseline and vpprox_bench_peer are not built")
 endif()

@@ -5,6 +5,7 @@
 #   BUILD_DIR=... REPS=5 scripts/bench.sh
 #   BENCH_FILTER='BM_ControlStep' scripts/bench.sh   # only some benchmarks (suite timing still runs)
 #   SKIP_SUITE=1 scripts/bench.sh        # no suite timing
+#   SKIP_PEER=1 scripts/bench.sh         # no MuJoCo peer (issue 20; needs libmujoco-dev)
 # Ratios are computed inside vpprox_bench from measurements of the same run (median of REPS
 # repetitions, benchmarks interleaved at random), which is what counts on a shared machine.
 set -euo pipefail
@@ -93,6 +94,61 @@ if [ "${SKIP_SWEEP:-0}" != 1 ] && cmake --build "$BUILD_DIR" -j "$JOBS" --target
 else
   echo "sweep: vpprox_sweep does not build or SKIP_SWEEP=1, skipped" | tee -a "$RESULTS/bench.txt"
 fi
+# The peer (issue 20): Bullet (ours) against MuJoCo on the same work, in one run with the
+# repetitions interleaved at random; ratios and real-time factors from the medians of the JSON
+# (wall time and CPU time: on a loaded machine the CPU-time ratio is the steadier one). Built only
+# when libmujoco-dev is installed (scripts/setup.sh installs it). The equality checks
+# (test_bench_mujoco) run first and print the velocity-tracking errors of both engines.
+if [ "${SKIP_PEER:-0}" != 1 ] && cmake --build "$BUILD_DIR" -j "$JOBS" --target vpprox_bench_peer test_bench_mujoco > "$BUILD_DIR.peer-build.log" 2>&1; then
+  echo "== peer: MuJoCo $(dpkg-query -W -f='${Version}' libmujoco-dev 2>/dev/null), load average $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$RESULTS/bench.txt"
+  "$BUILD_DIR/bench/test_bench_mujoco" --gtest_color=no > "$RESULTS/bench_peer_checks.txt" 2>&1 ||
+    { cat "$RESULTS/bench_peer_checks.txt"; echo "peer: the equality checks fail, no timing"; exit 1; }
+  grep -E "^(FK|rangefinders|case I|velocity tracking|MuJoCo constant)" "$RESULTS/bench_peer_checks.txt" | sed 's/^/peer check: /' | tee -a "$RESULTS/bench.txt"
+  "$BUILD_DIR/bench/vpprox_bench_peer" --benchmark_repetitions="$REPS" --benchmark_enable_random_interleaving=true \
+    --benchmark_report_aggregates_only=false --benchmark_out="$RESULTS/bench_peer.json" --benchmark_out_format=json \
+    --benchmark_color=false > "$RESULTS/bench_peer.txt"
+  /usr/bin/python3 - "$RESULTS/bench_peer.json" <<'PY' | tee -a "$RESULTS/bench.txt"
+import json, statistics, sys
+runs = {}
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
+    if b.get("run_type") != "iteration" or b.get("error_occurred"):
+        continue
+    name = b["run_name"].split("/")[0]
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+    r = runs.setdefault(name, {"real": [], "cpu": [], "sim": b.get("simulated_s", 0.0)})
+    r["real"].append(b["real_time"] * scale)
+    r["cpu"].append(b["cpu_time"] * scale)
+med = {n: {k: statistics.median(v) for k, v in r.items() if k != "sim"} for n, r in runs.items()}
+def ratio(label, ours, peer):
+    if ours in med and peer in med:
+        o, p = med[ours], med[peer]
+        print("ratio %-44s Bullet/MuJoCo %5.2f wall, %5.2f CPU  (%.3g vs %.3g us wall, %.3g vs %.3g us CPU)"
+              % (label, o["real"] / p["real"], o["cpu"] / p["cpu"], 1e6 * o["real"], 1e6 * p["real"], 1e6 * o["cpu"], 1e6 * p["cpu"]))
+ratio("arm step (bare Bullet world)", "BM_ArmStep_BulletBare", "BM_ArmStep_MuJoCo")
+ratio("arm step (vpRobotPandaSim)", "BM_ArmStep_BulletSim", "BM_ArmStep_MuJoCo")
+ratio("step with the sensors read", "BM_SensorStep_BulletSim", "BM_SensorStep_MuJoCo")
+ratio("case I run, 10 s (set-up included)", "BM_RunCaseI_Bullet", "BM_RunCaseI_MuJoCo")
+ratio("case I set-up (20-step run)", "BM_RunCaseISetup_Bullet", "BM_RunCaseISetup_MuJoCo")
+steps, setupSteps = 10010, 20
+loop = {}
+for e in ("Bullet", "MuJoCo"):
+    run, setup = "BM_RunCaseI_" + e, "BM_RunCaseISetup_" + e
+    if run in med and setup in med:
+        loop[e] = {k: (med[run][k] - med[setup][k]) / (steps - setupSteps) for k in ("real", "cpu")}
+if len(loop) == 2:
+    b, m = loop["Bullet"], loop["MuJoCo"]
+    print("ratio %-44s Bullet/MuJoCo %5.2f wall, %5.2f CPU  (%.3g vs %.3g us wall, %.3g vs %.3g us CPU)"
+          % ("case I loop per physics step (run - set-up)", b["real"] / m["real"], b["cpu"] / m["cpu"],
+             1e6 * b["real"], 1e6 * m["real"], 1e6 * b["cpu"], 1e6 * m["cpu"]))
+for e in ("Bullet", "MuJoCo"):
+    n = "BM_RunCaseI_" + e
+    if n in med and runs[n]["sim"] > 0:
+        print("real-time factor case I %-7s %6.1f (wall), %6.1f (CPU): %.1f simulated s in %.3f s wall, %.3f s CPU"
+              % (e, runs[n]["sim"] / med[n]["real"], runs[n]["sim"] / med[n]["cpu"], runs[n]["sim"], med[n]["real"], med[n]["cpu"]))
+PY
+else
+  echo "peer: vpprox_bench_peer does not build (no libmujoco-dev?) or SKIP_PEER=1, skipped" | tee -a "$RESULTS/bench.txt"
+fi
 echo "== summary"
-grep -E "^ratio|^overhead|^same, set-up|^real-time|^suite|^sweep|MISSED|met$" "$RESULTS/bench.txt" || true
+grep -E "^ratio|^overhead|^same, set-up|^real-time|^suite|^sweep|^peer|MISSED|met$" "$RESULTS/bench.txt" || true
 echo "== full output: $RESULTS/bench.txt, JSON: $RESULTS/bench.json"
