@@ -106,7 +106,7 @@ if [ "${SKIP_PEER:-0}" != 1 ] && cmake --build "$BUILD_DIR" -j "$JOBS" --target 
   grep -E "^(FK|rangefinders|case I|velocity tracking|MuJoCo constant)" "$RESULTS/bench_peer_checks.txt" | sed 's/^/peer check: /' | tee -a "$RESULTS/bench.txt"
   "$BUILD_DIR/bench/vpprox_bench_peer" --benchmark_repetitions="$REPS" --benchmark_enable_random_interleaving=true \
     --benchmark_report_aggregates_only=false --benchmark_out="$RESULTS/bench_peer.json" --benchmark_out_format=json \
-    --benchmark_color=false > "$RESULTS/bench_peer.txt"
+    --benchmark_color=false | tee "$RESULTS/bench_peer.txt"
   /usr/bin/python3 - "$RESULTS/bench_peer.json" <<'PY' | tee -a "$RESULTS/bench.txt"
 import json, statistics, sys
 runs = {}
