@@ -10,7 +10,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)   # double-precision Bullet
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(yaml-cpp REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +26,11 @@ endif()
 option(VPPROX_BUILD_TESTS "Build the test suite" ${VPPROX_TOP_LEVEL})
 option(VPPROX_BUILD_BENCH "Build the benchmarks" ${VPPROX_TOP_LEVEL})
 option(VPPROX_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# The case-study library and the tools (vpprox_case, vpprox_sweep, vpprox_stability_map); OFF builds
+# and installs the two libraries alone (the shared-build consumer test does that).
+option(VPPROX_BUILD_TOOLS "Build and install the case-study tools" ON)
+# Static by default; ON gives libvisp_proximity.so and libvisp_proximity_sim.so with a SOVERSION.
+option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
 set(VPPROX_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 
 if(VPPROX_SANITIZE)
@@ -44,12 +48,35 @@ endfunction()
 include(GNUInstallDirs)
 set(VPPROX_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 set(VPPROX_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")
+# Installed layout: <prefix>/share/visp_proximity/{config,data,scripts,examples}, the same tree as the
+# repository's, so that a path relative to the repository root (robot.model_file: data/panda.yaml)
+# is also relative to the installed package root.
+set(VPPROX_INSTALL_PKGDATADIR "${CMAKE_INSTALL_DATADIR}/visp_proximity")
+# 0.x: every minor version may change the ABI, hence major.minor as the SOVERSION.
+set(VPPROX_SOVERSION "${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}")
+if(BUILD_SHARED_LIBS)
+  # Installed executables find the installed shared libraries wherever the prefix is moved.
+  file(RELATIVE_PATH _vpprox_bin_to_lib "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/${_vpprox_bin_to_lib}")
+endif()
+
+# visp_proximity/version.h, generated from the project's version.
+configure_file(cmake/version.h.in "${PROJECT_BINARY_DIR}/include/visp_proximity/version.h" @ONLY)
 
 add_subdirectory(src/proximity)   # visp_proximity::proximity  (ViSP only, no Bullet)
 add_subdirectory(src/sim)         # visp_proximity::sim        (Bullet inside)
-add_subdirectory(src/casestudy)   # internal: YAML configuration, runner, CSV (used by apps)
-add_subdirectory(apps)
+if(VPPROX_BUILD_TOOLS)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_subdirectory(src/casestudy) # internal: YAML configuration, runner, CSV (used by apps)
+  add_subdirectory(apps)
+endif()
 
+if(VPPROX_BUILD_TESTS AND NOT VPPROX_BUILD_TOOLS)
+  message(FATAL_ERROR "VPPROX_BUILD_TESTS needs VPPROX_BUILD_TOOLS (the tests use the case-study library)")
+endif()
+if(VPPROX_BUILD_BENCH AND NOT VPPROX_BUILD_TOOLS)
+  message(FATAL_ERROR "VPPROX_BUILD_BENCH needs VPPROX_BUILD_TOOLS (the benchmarks use the case-study library)")
+endif()
 if(VPPROX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
@@ -59,13 +86,27 @@ if(VPPROX_BUILD_BENCH)
 endif()
 
 # ---------------------------------------------------------------------------
-# Installation: a CMake package usable with find_package(visp_proximity)
+# Installation: a CMake package with components, a pkg-config file, the tools, a Debian package
 # ---------------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
 set(VPPROX_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/visp_proximity")
 install(DIRECTORY include/visp_proximity DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/visp_proximity/data)
-install(EXPORT visp_proximityTargets NAMESPACE visp_proximity:: DESTINATION ${VPPROX_CMAKE_DIR})
+install(FILES "${PROJECT_BINARY_DIR}/include/visp_proximity/version.h"
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/visp_proximity)
+install(DIRECTORY data/ DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/data)
+install(FILES apps/examples/servo_on_robot.cpp DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/examples)
+if(VPPROX_BUILD_TOOLS)
+  # The tools' configuration and the plotting / report scripts (the tools are installed by apps/).
+  install(DIRECTORY config/ DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/config)
+  install(PROGRAMS scripts/plot_results.py scripts/plot_sweep.py scripts/make_report.py
+          DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/scripts)
+endif()
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity)
+install(FILES cmake/copyright.in DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity RENAME copyright)
+# One export set per component: the package's config includes only the requested ones, and finds
+# only their dependencies.
+install(EXPORT visp_proximity_proximityTargets NAMESPACE visp_proximity:: DESTINATION ${VPPROX_CMAKE_DIR})
+install(EXPORT visp_proximity_simTargets NAMESPACE visp_proximity:: DESTINATION ${VPPROX_CMAKE_DIR})
 configure_package_config_file(cmake/visp_proximityConfig.cmake.in
   "${PROJECT_BINARY_DIR}/visp_proximityConfig.cmake" INSTALL_DESTINATION ${VPPROX_CMAKE_DIR}
   PATH_VARS CMAKE_INSTALL_DATADIR)
@@ -74,3 +115,14 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/visp_proximityConfigVers
 install(FILES "${PROJECT_BINARY_DIR}/visp_proximityConfig.cmake"
               "${PROJECT_BINARY_DIR}/visp_proximityConfigVersion.cmake"
         DESTINATION ${VPPROX_CMAKE_DIR})
+
+# pkg-config: visp_proximity (the servo library) and visp_proximity_sim (the simulator). The
+# prefix is computed from the .pc file's own place, so a moved prefix keeps working.
+file(RELATIVE_PATH VPPROX_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" VPPROX_PC_TO_PREFIX "${VPPROX_PC_TO_PREFIX}")
+foreach(pc visp_proximity visp_proximity_sim)
+  configure_file(cmake/${pc}.pc.in "${PROJECT_BINARY_DIR}/${pc}.pc" @ONLY)
+  install(FILES "${PROJECT_BINARY_DIR}/${pc}.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
+
+include(cmake/vpproxCPack.cmake)

@@ -21,8 +21,11 @@ endif()
 vpprox_set_warnings(vpprox_sweep)
 
 # Example (issue 17, item 4): the proximity servo loop against vpRobot, on the simulated Panda (and
-# on vpRobotFranka where ViSP has libfranka). Built with the project; installed as a source example.
+# on vpRobotFranka where ViSP has libfranka). Built with the project; installed as a source example
+# (by the top-level CMakeLists.txt, also without the tools).
 add_executable(servo_on_robot examples/servo_on_robot.cpp)
 target_link_libraries(servo_on_robot PRIVATE proximity sim)
 vpprox_set_warnings(servo_on_robot)
-install(FILES examples/servo_on_robot.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/visp_proximity/examples)
+
+# Installed tools, with the configuration and the scripts beside the data (README, "Installing").
+install(TARGETS vpprox_case vpprox_stability_map vpprox_sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

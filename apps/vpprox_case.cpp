@@ -32,6 +32,8 @@
 #include <casestudy/vpCaseRunner.h>
 #include <casestudy/vpClosedLoop.h>
 #include <casestudy/vpOutputFile.h>
+#include <casestudy/vpPackagePaths.h>
+#include <visp_proximity/version.h>
 
 namespace fs = std::filesystem;
 
@@ -153,7 +155,8 @@ int main(int argc, char **argv)
                "cases of Thomas & Chaumette, RA-L 2023 (Section IV). Writes results/case<K>-<array>-<law>.csv "
                "and results/summary.csv."};
   app.footer(kExitCodesHelp);
-  std::string configPath = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
+  app.set_version_flag("--version", "vpprox_case (visp_proximity) " VPPROX_VERSION_STRING);
+  std::string configPath = vpDefaultConfigFile();  // installed or source tree (vpPackagePaths.h)
   std::string output;
   int caseId = 0;
   std::string array, law, plant = "bullet";

@@ -23,6 +23,7 @@
 #include <casestudy/vpCasePrediction.h>
 #include <casestudy/vpCaseScene.h>
 #include <casestudy/vpOutputFile.h>
+#include <casestudy/vpPackagePaths.h>
 
 namespace
 {
@@ -61,7 +62,7 @@ static int run(int argc, char **argv)
   CLI::App app{"Stability criterion min(O_i - rho_i) (eq. 18) and lambda_m (eq. 16) of both laws versus the "
                "surface-normal error theta (exact extrinsics) and versus the extrinsic alpha error (exact "
                "normal, r^ = d^ = 1.2), at the desired and initial poses of the configuration."};
-  std::string configPath = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
+  std::string configPath = vpDefaultConfigFile();  // installed or source tree (vpPackagePaths.h)
   std::string output = "results";
   double thetaMax = 60.0, alphaMax = 40.0;
   app.add_option("--config,-c", configPath, "configuration file (YAML)")->capture_default_str();

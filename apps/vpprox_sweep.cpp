@@ -27,6 +27,7 @@
 
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpOutputFile.h>
+#include <casestudy/vpPackagePaths.h>
 #include <casestudy/vpSweep.h>
 
 #include "vpSweepMpi.h"
@@ -168,7 +169,7 @@ int main(int argc, char **argv)
                "simulation. Writes <dir>/points.csv and <dir>/summary.md; resumable (rerun the same command). "
                "Under mpirun, the point-runs are spread over the ranks."};
   Command cmd;
-  cmd.configPath = std::string(VPPROX_CONFIG_DIR) + "/paper.yaml";
+  cmd.configPath = vpDefaultConfigFile();  // installed or source tree (vpPackagePaths.h)
   std::string output, shard;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool quiet = false;

@@ -196,7 +196,8 @@ scene:
 
 # ---------------------------------------------------------------------------------------------
 # robot: the Franka Emika Panda
-#   model_file:          robot description, relative to the repository root
+#   model_file:          robot description, relative to the package root (the repository; when
+#                        installed, <prefix>/share/visp_proximity, which has the same layout)
 #   q0_rad:              seed of the inverse kinematics of the initial pose (7 values, rad), each
 #                        within the Panda's joint limits (Franka documentation, see data/panda.yaml)
 #   mount.translation_m: origin of F_E in the flange frame (m), |.| <= 0.5

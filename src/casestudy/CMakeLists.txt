@@ -12,9 +12,14 @@ add_library(casestudy STATIC
   vpYamlRead.cpp
   vpCasePrediction.cpp
   vpSweep.cpp
+  vpPackagePaths.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(casestudy PUBLIC proximity sim yaml-cpp PRIVATE Eigen3::Eigen)
 target_compile_definitions(casestudy PUBLIC VPPROX_DATA_DIR="${VPPROX_DATA_DIR}" VPPROX_CONFIG_DIR="${VPPROX_CONFIG_DIR}"
                                             VPPROX_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+# vpPackageRoot(): the installed <prefix>/share/visp_proximity is found from the executable in
+# <prefix>/bin by this relative path (a moved prefix keeps working).
+file(RELATIVE_PATH _vpprox_bin_to_pkgdata "/${CMAKE_INSTALL_BINDIR}" "/${VPPROX_INSTALL_PKGDATADIR}")
+set_property(SOURCE vpPackagePaths.cpp APPEND PROPERTY COMPILE_DEFINITIONS VPPROX_BIN_TO_PKGDATA="${_vpprox_bin_to_pkgdata}")
 vpprox_set_warnings(casestudy)

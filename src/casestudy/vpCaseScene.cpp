@@ -1,5 +1,6 @@
 // The physical set-up of the case study (Section IV): see vpCaseScene.h.
 #include <casestudy/vpCaseScene.h>
+#include <casestudy/vpPackagePaths.h>
 
 #include <visp_proximity/vpProximityException.h>
 
@@ -48,10 +49,7 @@ vpProximityArray vpCaseScene::makeArray(const vpCaseConfig &cfg, const std::stri
 vpCaseScene::vpCaseScene(const vpCaseConfig &cfg, bool withRobot)
 {
   if (withRobot) {
-    const std::string root = VPPROX_SOURCE_ROOT;
-    const std::string file = cfg.robot.model_file.empty() || cfg.robot.model_file[0] == '/'
-                                 ? cfg.robot.model_file
-                                 : root + "/" + cfg.robot.model_file;
+    const std::string file = vpPackagePath(cfg.robot.model_file);  // relative: to the package root
     try {
       m_model = vpPandaModel::load(file);
     } catch (const std::exception &ex) {

@@ -10,10 +10,12 @@ add_library(proximity
   vpProximityPlaneEstimator.cpp
 )
 add_library(visp_proximity::proximity ALIAS proximity)
-set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity)
+set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity
+                                           VERSION ${PROJECT_VERSION} SOVERSION ${VPPROX_SOVERSION})
 target_include_directories(proximity PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>  # version.h
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(proximity PUBLIC visp_core visp_visual_features visp_vs Eigen3::Eigen)
 vpprox_set_warnings(proximity)
-install(TARGETS proximity EXPORT visp_proximityTargets
+install(TARGETS proximity EXPORT visp_proximity_proximityTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -10,9 +10,12 @@ add_library(sim
   vpPandaPaperScene.cpp
 )
 add_library(visp_proximity::sim ALIAS sim)
-set_target_properties(sim PROPERTIES OUTPUT_NAME visp_proximity_sim EXPORT_NAME sim)
+set_target_properties(sim PROPERTIES OUTPUT_NAME visp_proximity_sim EXPORT_NAME sim
+                                     VERSION ${PROJECT_VERSION} SOVERSION ${VPPROX_SOVERSION})
 target_include_directories(sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# OpenCV is public (vpSceneRenderer.h returns cv::Mat); Bullet and yaml-cpp are private: a consumer of
+# the static library still links them ($<LINK_ONLY:...>), a consumer of the shared one does not.
 target_link_libraries(sim PUBLIC proximity visp_robot opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
                           PRIVATE PkgConfig::BULLET yaml-cpp)
 vpprox_set_warnings(sim)
@@ -25,5 +28,5 @@ target_compile_definitions(sim
          $<INSTALL_INTERFACE:VISP_PROXIMITY_PACKAGE_DATA_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/visp_proximity/data">
   PRIVATE VPPROX_SIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/visp_proximity/data"
           VPPROX_SIM_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-install(TARGETS sim EXPORT visp_proximityTargets
+install(TARGETS sim EXPORT visp_proximity_simTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -131,7 +131,7 @@ struct vpCaseSceneConfig {
 };
 
 struct vpCaseRobotConfig {
-  std::string model_file;       //!< robot description, relative to the repository root
+  std::string model_file;       //!< robot description, relative to the package root (vpPackagePaths.h) or absolute
   double q0_rad[7]{};           //!< initial joint configuration (rad), within the Panda limits
   double mount_translation_m[3]{}; //!< origin of F_E in the flange frame (m)
   double mount_rxyz_deg[3]{};   //!< flange->F_E rotation R = Rx Ry Rz (deg, vpRxyzVector convention)

@@ -1,0 +1,39 @@
+#include <casestudy/vpPackagePaths.h>
+
+#include <filesystem>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+// The installed root next to the running executable, or "" when this executable is not installed.
+std::string installedRoot()
+{
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec || exe.empty()) return {};
+  const fs::path root = (exe.parent_path() / VPPROX_BIN_TO_PKGDATA).lexically_normal();
+  if (!fs::is_regular_file(root / "config" / "paper.yaml", ec)) return {};
+  std::string s = root.string();
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  return s;
+}
+}  // namespace
+
+std::string vpPackageRoot()
+{
+  static const std::string root = [] {
+    const std::string installed = installedRoot();
+    return installed.empty() ? std::string(VPPROX_SOURCE_ROOT) : installed;
+  }();
+  return root;
+}
+
+std::string vpDefaultConfigFile() { return vpPackageRoot() + "/config/paper.yaml"; }
+
+std::string vpPackagePath(const std::string &path)
+{
+  if (path.empty() || path[0] == '/') return path;
+  return vpPackageRoot() + "/" + path;
+}
