@@ -84,6 +84,7 @@ endif()
 if(VPPROX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(docs)            # the `doc` target (Doxygen API documentation), when doxygen is found
 
 # ---------------------------------------------------------------------------
 # Installation: a CMake package with components, a pkg-config file, the tools, a Debian package

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package the project uses (build, tests, plots, fuzzing, video, the Debian
-# package by CPack).
+# Installs every Debian package the project uses (build, tests, plots, fuzzing, video, API
+# documentation, the Debian package by CPack).
 # Called by scripts/test.sh and scripts/reproduce.sh; safe to run again.
 set -euo pipefail
 PACKAGES=(
@@ -12,7 +12,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
-  dpkg-dev file
+  doxygen dpkg-dev file
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

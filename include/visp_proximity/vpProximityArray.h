@@ -20,9 +20,9 @@
     height d along z of F_E (m), angle alpha about z of F_E from its x axis (rad); S = (r cos a,
     r sin a, d), n_S = (cos a, sin a, 0) (eq. (8)). */
 struct vpRingExtrinsics {
-  double r{0.0};
-  double d{0.0};
-  double alpha{0.0};
+  double r{0.0};      //!< ring radius (m, >= 0)
+  double d{0.0};      //!< ring height along z of F_E (m)
+  double alpha{0.0};  //!< angle about z of F_E from its x axis (rad)
 };
 
 /*!
@@ -71,7 +71,7 @@ struct vpRingExtrinsics {
 class vpProximityArray
 {
 public:
-  static constexpr unsigned int kMaxSensors = vpProximity::kMaxSensors;
+  static constexpr unsigned int kMaxSensors = vpProximity::kMaxSensors;  //!< largest N
 
   /*! Sensors on rings (Fig. 2). \param extrinsics N >= 3 sensors (N <= kMaxSensors); \param C 3xN,
       full rank. \throw vpProximityException (see the class description; badParameter for
@@ -94,12 +94,15 @@ public:
   /*! Table I, redundant (4 sensors, C of eq. (9)). */
   static vpProximityArray paperRedundant();
 
+  /*! The number of sensors N. */
   unsigned int size() const { return static_cast<unsigned int>(m_data->sensors.size()); }
   /*! True when the array was built from vpRingExtrinsics (getExtrinsics() is then available). */
   bool isRingArray() const { return m_data->ring; }
   /*! The ring extrinsics. \throw vpProximityException::badParameter for an array not built from rings. */
   const std::vector<vpRingExtrinsics> &getExtrinsics() const;
+  /*! The N sensors (origin and unit axis in F_E). */
   const std::vector<vpThinFieldSensor> &getSensors() const { return m_data->sensors; }
+  /*! The combination matrix C (3xN). */
   const vpMatrix &getC() const { return m_data->C; }
   /*! Sensor i in [0, N). \throw vpProximityException::badDimension out of range. */
   const vpThinFieldSensor &getSensor(unsigned int i) const;

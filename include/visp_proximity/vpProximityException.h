@@ -16,6 +16,7 @@
 class vpProximityException : public vpException
 {
 public:
+  /*! The error codes (vpException::getCode()), after ViSP's own (1000 and above: no clash). */
   enum errorCodeEnum {
     badDimension = 1000,   //!< a vector or matrix of the wrong size
     invalidNormal,         //!< surface normal zero, not unit or not finite
@@ -28,5 +29,6 @@ public:
     noFacingPlane,         //!< the sensor axes cannot all face one plane (0 in the convex hull of the axes)
     nonFinite              //!< a computed quantity (l, e, the velocity) is not finite although its inputs are: overflow
   };
+  /*! An error of code \p errorCode (an errorCodeEnum) with the message \p msg. */
   vpProximityException(int errorCode, const std::string &msg) : vpException(errorCode, msg) {}
 };

@@ -18,9 +18,9 @@
     The model holds the array by value: copies of a vpProximityArray share its immutable
     description, so the model never refers to an array that no longer exists. */
 struct vpProximityModel {
-  vpProximityArray array;
-  vpColVector delta;
-  vpColVector eN_T;
+  vpProximityArray array;  //!< the sensors (extrinsics) and C
+  vpColVector delta;       //!< the N readings (m)
+  vpColVector eN_T;        //!< the unit normal of the plane in F_E, toward the sensors
 };
 
 struct vpProximityStabilityWorkspace;
@@ -55,6 +55,7 @@ public:
     NON_FINITE,                //!< a reading (badSensor) or an entry of M is not finite
     BAD_DIMENSION              //!< readings not of size N, normals not of size 3
   };
+  /*! The name of \p s ("OK", "TRUE_SINGULAR", ...), for messages and logs. */
   static const char *toString(Status s);
 
   /*! The closed loop of the law in use at one instant, without heap allocation and without
@@ -63,7 +64,8 @@ public:
       \param trueArray, deltaTrue, nTrue  the true model: true extrinsics, noise-free readings (N),
       true unit normal in F_E (toward the sensors);
       \param inverseUsed the 6x3 inverse the law used at this step (vpServoProximity::inverse(), or
-      getCartesianInverse() after a joint-space step), so that the law's work is not redone.
+      getCartesianInverse() after a joint-space step), so that the law's work is not redone;
+      \param ws the workspace written (no allocation once it exists).
       Fills \p ws (trueReduced, Ltrue, lTrue, lTrueScale, M, analysis; badSensor on a sensor fault)
       and returns its status (also ws.status). The operations are those of the runner's criterion:
       reduce (eq. (8)/(11)), the eq. (21) test, L_e (eq. (7)/(10)), M = L_e inverseUsed, gershgorin. */

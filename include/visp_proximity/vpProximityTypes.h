@@ -13,19 +13,20 @@
 
 #include <Eigen/Core>
 
+/*! Fixed-size types, thresholds and plain data of the servo library (every vector in F_E). */
 namespace vpProximity
 {
 constexpr int kMaxSensors = 16;  //!< largest N of an array
 constexpr int kMaxJoints = 16;   //!< largest number of joints of the robot Jacobian (vpServoProximity::set_eJe)
 
-using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSensors, 1>;
-using Mat3N = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSensors>;
-using Vec3 = Eigen::Vector3d;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-using Mat3 = Eigen::Matrix3d;
-using Mat36 = Eigen::Matrix<double, 3, 6>;
-using Mat63 = Eigen::Matrix<double, 6, 3>;
-using Mat6 = Eigen::Matrix<double, 6, 6>;
+using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSensors, 1>;         //!< N readings (at most kMaxSensors)
+using Mat3N = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSensors>;  //!< 3 x N (origins, axes, C)
+using Vec3 = Eigen::Vector3d;                     //!< a point, a direction or the 3 task features
+using Vec6 = Eigen::Matrix<double, 6, 1>;         //!< a twist (v, omega)
+using Mat3 = Eigen::Matrix3d;                     //!< 3 x 3 (closed-loop matrix M)
+using Mat36 = Eigen::Matrix<double, 3, 6>;        //!< 3 x 6 (interaction matrix L_e)
+using Mat63 = Eigen::Matrix<double, 6, 3>;        //!< 6 x 3 (its inverses L^+, L^-)
+using Mat6 = Eigen::Matrix<double, 6, 6>;         //!< 6 x 6 (twist transformation, projector)
 using VecQ = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;                   //!< n joint values
 using Mat6Q = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;                  //!< 6 x n (eJe)
 using Mat3Q = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints>;                  //!< 3 x n (L_e eJe)
@@ -52,7 +53,7 @@ constexpr double kAxisUnitTolerance = 1e-9;    //!< | |n_Si| - 1 | allowed
 
 /*! Constant description of an array: origins S_i, axes n_Si (columns, F_E) and C (3xN). */
 struct Geometry {
-  int n{0};
+  int n{0};       //!< number of sensors N (3 <= N <= kMaxSensors)
   Mat3N origins;  //!< S_i (m); on a ring (Fig. 2): (r cos a, r sin a, d)
   Mat3N axes;     //!< n_Si (unit); on a ring: (cos a, sin a, 0)
   Mat3N C;        //!< combination matrix, 3xN
@@ -65,9 +66,9 @@ struct Geometry {
 /*! The reduced model (beta_i, m_beta_i, n_T), i = 1..3, of eq. (8) (minimal) or (11) (C):
     L_e has rows [beta_i n_T^T, (m_beta_i x n_T)^T] (eq. (7), (10), (13)). */
 struct Reduced {
-  Vec3 beta{Vec3::Zero()};
+  Vec3 beta{Vec3::Zero()};    //!< beta_i, i = 1..3
   Mat3 m_beta{Mat3::Zero()};  //!< column i = m_beta_i (m)
-  Vec3 n_T{Vec3::Zero()};
+  Vec3 n_T{Vec3::Zero()};     //!< the unit normal of the plane the model is taken at
 };
 
 /*! The matrices of one control step (vpServoProximity::computeControlLaw). */

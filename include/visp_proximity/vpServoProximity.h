@@ -70,23 +70,27 @@
 class vpServoProximity
 {
 public:
+  /*! The control law (Section III). */
   enum vpControlLaw {
     CLASSICAL_PSEUDO_INVERSE,  //!< v = -lambda L^+ e, eq. (12), L^+ = P L^- (19)
     NEW_GENERALIZED_INVERSE    //!< v = -lambda L^- e, eq. (20)
   };
+  /*! Where L_e is evaluated, as vpServo's vpServoIteractionMatrixType. */
   enum vpInteractionAt {
     CURRENT,  //!< L_e at the current readings and normal estimate (the paper's choice)
     DESIRED   //!< L_e at delta* and n*_T, the desired readings and normal (as vpServo::DESIRED)
   };
 
-  static constexpr unsigned int kMaxJoints = vpProximity::kMaxJoints;
+  static constexpr unsigned int kMaxJoints = vpProximity::kMaxJoints;  //!< largest n of set_eJe()
 
+  /*! A task on \p array (the model the law uses: the estimated extrinsics and C), classical law,
+      L_e at the current readings, gain 0.5; give delta* by setDesiredReadings() or setDesiredDistance(). */
   explicit vpServoProximity(const vpProximityArray &array);
 
   void setLambda(double lambda);                //!< constant gain (1/s, default 0.5); \throw badParameter if <= 0 or not finite
   void setLambda(const vpAdaptiveGain &gain);   //!< adaptive gain of ||e||_inf, as vpServo
-  void setControlLaw(vpControlLaw law) { m_law = law; }
-  void setInteractionMatrixType(vpInteractionAt at) { m_at = at; }
+  void setControlLaw(vpControlLaw law) { m_law = law; }                 //!< the law (default CLASSICAL_PSEUDO_INVERSE)
+  void setInteractionMatrixType(vpInteractionAt at) { m_at = at; }     //!< where L_e is taken (default CURRENT)
   /*! delta* (N readings, m) and n*_T, the unit normal of the plane at the desired pose (F_E,
       toward the sensors): DESIRED evaluates L_e at (delta*, n*_T), as vpServo::DESIRED evaluates
       L(s*) of the desired feature. \throw badDimension, badParameter (non-finite), invalidNormal. */
@@ -107,6 +111,7 @@ public:
       (l close to 0, eq. (21)), noIntersection for non-finite readings, badParameter when no
       desired readings were set. Never returns NaN or inf; on error \p v is left unchanged. */
   void computeControlLaw(const vpColVector &delta, const vpColVector &eN_T, vpColVector &v);
+  /*! The same step, returning the velocity (allocates it). */
   vpColVector computeControlLaw(const vpColVector &delta, const vpColVector &eN_T);
 
   /*! Robot Jacobian eJe (6xn, 1 <= n <= kMaxJoints, finite): twist of F_e in F_e = eJe q_dot, as
@@ -122,6 +127,7 @@ public:
       degenerateGeometry when J (or, for the new law, W) has a singular value below 1e-6 times its
       largest (the threshold of vpServo's pseudo-inverse): rank J < 3 or rank W < 6. */
   void computeJointControlLaw(const vpColVector &delta, const vpColVector &eN_T, vpColVector &qdot);
+  /*! The same joint step, returning q_dot (allocates it). */
   vpColVector computeJointControlLaw(const vpColVector &delta, const vpColVector &eN_T);
 
   /*! Secondary task P de2dt (vpServo::secondaryTask(de2dt) with the projector I - J^+ J), \p de2dt
@@ -163,18 +169,19 @@ public:
   vpMatrix getTaskJacobian() const;          //!< J = L_e EVe eJe (3xn) of the last joint step
   vpMatrix getTaskJacobianInverse() const;   //!< J^+ (classical) or W^+ L^- (new), nx3, of the last joint step
   vpMatrix getI_WpW() const;                 //!< P = I - J^+ J (nxn) of the last joint step
-  vpInteractionAt getInteractionMatrixType() const { return m_at; }
+  vpInteractionAt getInteractionMatrixType() const { return m_at; }  //!< where L_e is taken
   double getLambda() const { return m_lambdaValue; }  //!< gain used at the last step
-  vpControlLaw getControlLaw() const { return m_law; }
-  const vpProximityArray &getArray() const { return m_array; }
-  const vpColVector &getDesiredReadings() const { return m_deltaStar; }
-  bool hasDesiredNormal() const { return m_hasDesiredNormal; }
+  vpControlLaw getControlLaw() const { return m_law; }                  //!< the law in use
+  const vpProximityArray &getArray() const { return m_array; }          //!< the array the law uses
+  const vpColVector &getDesiredReadings() const { return m_deltaStar; } //!< delta* (empty if not given)
+  bool hasDesiredNormal() const { return m_hasDesiredNormal; }          //!< n*_T was given (setDesiredReadings)
   const vpProximity::Vec3 &getDesiredNormal() const { return m_nStar; }  //!< n*_T (zero if not given)
 
   /*! Fast-path access to the last step's quantities (no copy). */
   const vpProximity::Mat36 &L() const { return m_step.L; }
   //! L^+ or L^-, the inverse the last step used (Cartesian laws: v = -lambda inverse() e)
   const vpProximity::Mat63 &inverse() const { return m_usedPlus ? m_step.Lplus : m_step.Lminus; }
+  //! e = C (delta - delta*) of the last step
   const vpProximity::Vec3 &e() const { return m_step.e; }
   //! The whole last step (reduced model, e, L_e, L^-, L^+, l)
   const vpProximity::Step &step() const { return m_step; }
@@ -183,7 +190,9 @@ public:
       closed-loop matrix (vpProximityStability::evaluate). */
   const vpProximity::Mat63 &getCartesianInverse() const { return m_joint.WJinv; }
 
+  /*! Prints the law, the gain, delta*, and the last step's e and L_e to \p os. */
   void print(std::ostream &os) const;
+  /*! print() to std::cout. */
   void print() const;
 
 private:

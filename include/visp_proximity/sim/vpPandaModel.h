@@ -16,7 +16,7 @@
 #include <visp3/core/vpMatrix.h>
 
 /*! The data directory the visp_proximity::sim target passes to its users' compilation (installed
-    package: <prefix>/share/visp_proximity/data; build tree: the source data/). Empty when compiled
+    package: \<prefix\>/share/visp_proximity/data; build tree: the source data/). Empty when compiled
     without that target: vpPandaModel::defaultModelFile() then searches its built-in places. */
 #ifdef VISP_PROXIMITY_PACKAGE_DATA_DIR
 #define VPPROX_PACKAGE_DATA_DIR_HINT VISP_PROXIMITY_PACKAGE_DATA_DIR
@@ -50,8 +50,8 @@ struct vpPandaCapsule {
 
 /*! The raw content of the data file (model/data split: vpPandaModel validates and freezes it). */
 struct vpPandaModelData {
-  std::string name;
-  std::array<vpPandaDH, 7> dh{};
+  std::string name;                    //!< the model's name in the file
+  std::array<vpPandaDH, 7> dh{};       //!< modified DH rows of joints 1..7
   vpPandaDH flange{};                  //!< fixed transform joint 7 -> flange (Rz(0))
   std::array<double, 7> qMin{};        //!< rad
   std::array<double, 7> qMax{};        //!< rad
@@ -60,15 +60,15 @@ struct vpPandaModelData {
   std::array<double, 7> tauMax{};      //!< Nm
   double vMax{0.0};                    //!< Cartesian translation limit (m/s)
   double wMax{0.0};                    //!< Cartesian rotation limit (rad/s)
-  std::array<vpPandaLinkInertia, 7> links{};
-  std::vector<vpPandaCapsule> capsules;
+  std::array<vpPandaLinkInertia, 7> links{};  //!< inertial parameters of links 1..7
+  std::vector<vpPandaCapsule> capsules;       //!< collision capsules of the base and the links
 };
 
 /*! Poses of all frames in the base frame F_0, allocation-free form used every physics step:
     index 0 = base (identity), 1..7 = DH frames of links 1..7, 8 = flange. */
 struct vpPandaPoses {
-  std::array<Eigen::Matrix3d, 9> R;
-  std::array<Eigen::Vector3d, 9> t;
+  std::array<Eigen::Matrix3d, 9> R;  //!< rotation of each frame in F_0
+  std::array<Eigen::Vector3d, 9> t;  //!< origin of each frame in F_0 (m)
 };
 
 /*!
@@ -91,7 +91,7 @@ struct vpPandaPoses {
 class vpPandaModel
 {
 public:
-  static constexpr unsigned int kDof = 7;
+  static constexpr unsigned int kDof = 7;  //!< number of joints
 
   /*! Validates \p data. \throw vpSimException::badParameter naming the key and value when a value
       is not finite, q_min >= q_max, a limit or mass is not positive, an inertia is not positive
@@ -104,7 +104,7 @@ public:
 
   /*! The package's own model: load(defaultModelFile(packageDataDir)). \p packageDataDir defaults
       to the data directory that the visp_proximity::sim target gives its users (no macro to
-      write): the installed <prefix>/share/visp_proximity/data for a find_package(visp_proximity)
+      write): the installed \<prefix\>/share/visp_proximity/data for a find_package(visp_proximity)
       user, the source tree's data/ for a target of this project's build tree.
       \throw vpSimException::badModelFile when no panda.yaml is found (naming every place tried). */
   static vpPandaModel loadDefault(const std::string &packageDataDir = VPPROX_PACKAGE_DATA_DIR_HINT);
@@ -114,7 +114,7 @@ public:
       \throw vpSimException::badModelFile when none exists. */
   static std::string defaultModelFile(const std::string &packageDataDir = VPPROX_PACKAGE_DATA_DIR_HINT);
 
-  const vpPandaModelData &data() const { return m_data; }
+  const vpPandaModelData &data() const { return m_data; }  //!< the validated parameters
   vpColVector getQMin() const;      //!< rad, 7
   vpColVector getQMax() const;      //!< rad, 7
   vpColVector getQdotMax() const;   //!< rad/s, 7

@@ -60,9 +60,9 @@ public:
   /*! \throw vpSimException::badParameter on a board size that is not finite and > 0. */
   explicit vpPandaPaperScene(const vpPandaPaperSceneParams &params = vpPandaPaperSceneParams());
 
-  const vpPandaPaperSceneParams &getParams() const { return m_params; }
+  const vpPandaPaperSceneParams &getParams() const { return m_params; }  //!< the scene's parameters
   const vpHomogeneousMatrix &get_flMe() const { return m_flMe; }  //!< F_E in the flange frame
-  const vpSimBoard &getBoard() const { return m_board; }
+  const vpSimBoard &getBoard() const { return m_board; }  //!< the target board
   const vpHomogeneousMatrix &get_fMe_desired() const { return m_fMe_desired; }  //!< F_0
   const vpHomogeneousMatrix &get_fMe_initial() const { return m_fMe_initial; }  //!< F_0
   /*! The seed q0 as a 7-vector. */

@@ -63,7 +63,7 @@ struct vpRobotPandaSimParams {
       damped least squares with lambda^2 = (1 - (sigma_min / threshold)^2) maxDamping^2. > 0. */
   double singularValueThreshold{0.05};
   double maxDamping{0.05};  //!< lambda_max of the damped least squares, >= 0
-  vpSimTargetShape targetShape{vpSimTargetShape::TriangleMesh};
+  vpSimTargetShape targetShape{vpSimTargetShape::TriangleMesh};  //!< Bullet shape of the target board
   double targetThickness{0.01};  //!< m, box shape only (the board's back face is at z = -thickness)
   /*! When true the arm's capsules collide with the target board (contact dynamics: contact and
       friction rows in the constraint solver, GJK/EPA of the capsules against the board). Off by
@@ -176,8 +176,8 @@ public:
   vpRobotPandaSim(const vpRobotPandaSim &) = delete;
   vpRobotPandaSim &operator=(const vpRobotPandaSim &) = delete;
 
-  const vpPandaModel &getModel() const;
-  const vpRobotPandaSimParams &getParams() const;
+  const vpPandaModel &getModel() const;           //!< the arm's model
+  const vpRobotPandaSimParams &getParams() const;  //!< the simulation parameters
 
   // ---- vpRobot ----
   /*! vpRobot::init(): 7 dof, STATE_STOP (zero joint velocity command). The pose, mount, tool,
@@ -209,11 +209,11 @@ public:
   void setPosition(const vpRobot::vpControlFrameType frame, const vpColVector &position) override;
   /*! Fixed pose of F_E in the flange frame (the end effector's mount). */
   void set_flMe(const vpHomogeneousMatrix &flMe);
-  const vpHomogeneousMatrix &get_flMe() const;
+  const vpHomogeneousMatrix &get_flMe() const;  //!< the pose of F_E in the flange frame
   /*! Fixed pose of the tool / camera frame F_C in F_E (vpRobotFranka::set_eMc). Applies to
       commands given after the call. \throw vpSimException::badParameter when not a rigid transform. */
   void set_eMc(const vpHomogeneousMatrix &eMc);
-  vpHomogeneousMatrix get_eMc() const;
+  vpHomogeneousMatrix get_eMc() const;  //!< the pose of F_C in F_E
   vpColVector getJointMin() const;  //!< rad, 7 (vpRobotFranka::getJointMin)
   vpColVector getJointMax() const;  //!< rad, 7
 
@@ -238,7 +238,7 @@ public:
   void step();                                       //!< one physics step of dt
   void step(unsigned int n);                          //!< n physics steps
   double getTime() const override;                    //!< simulated time (s), n_steps * dt
-  unsigned long long getStepCount() const;
+  unsigned long long getStepCount() const;            //!< physics steps done
 
   // ---- state ----
   using vpRobot::getPosition;  // vpColVector getPosition(frame)

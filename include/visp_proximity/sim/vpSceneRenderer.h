@@ -107,8 +107,8 @@ public:
   /*! Pose of F_0 in the camera frame (camera: x right, y down, z along the view). */
   vpHomogeneousMatrix cMf() const;
 
-  const vpSceneViewpoint &viewpoint() const { return m_viewpoint; }
-  const vpSceneRenderOptions &options() const { return m_options; }
+  const vpSceneViewpoint &viewpoint() const { return m_viewpoint; }  //!< the camera's viewpoint
+  const vpSceneRenderOptions &options() const { return m_options; }  //!< image size and colours
   /*! Change the viewpoint. \throw vpProximityException as the constructor. */
   void setViewpoint(const vpSceneViewpoint &viewpoint);
   /*! Message of the last failed writePng(), empty otherwise. */
@@ -156,9 +156,9 @@ public:
   void add(const vpSceneSnapshot &snapshot);
   /*! Finish and close the file (also done by the destructor). */
   void close();
-  bool isOpened() const { return m_writer.isOpened(); }
+  bool isOpened() const { return m_writer.isOpened(); }  //!< open() succeeded and close() was not called
   int frameCount() const { return m_frames; }  //!< frames added since open()
-  const std::string &lastError() const { return m_lastError; }
+  const std::string &lastError() const { return m_lastError; }  //!< why the last open() failed (empty if it did not)
 
 private:
   vpSceneRenderer m_renderer;

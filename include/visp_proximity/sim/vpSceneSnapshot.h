@@ -13,20 +13,21 @@
 
 /*! A capsule: segment [p0, p1] swept by a sphere of radius r (F_0, m). */
 struct vpSnapshotCapsule {
-  std::array<double, 3> p0{};
-  std::array<double, 3> p1{};
-  double radius{0.0};
+  std::array<double, 3> p0{};  //!< first end of the segment (F_0, m)
+  std::array<double, 3> p1{};  //!< second end of the segment (F_0, m)
+  double radius{0.0};          //!< m
   int link{0};  //!< 0 = base, 1..7 = links, 8 = flange / array mount
 };
 
 /*! A sensor ray from its origin along its axis (F_0). hit = end point when the target is seen. */
 struct vpSnapshotRay {
-  std::array<double, 3> origin{};
+  std::array<double, 3> origin{};     //!< the sensor's origin (F_0, m)
   std::array<double, 3> direction{};  //!< unit
   double maxRange{0.0};               //!< m, used to draw a missed ray
-  std::optional<std::array<double, 3>> hit;
+  std::optional<std::array<double, 3>> hit;  //!< the point seen on the target (F_0, m), if any
 };
 
+/*! The scene at one instant: what vpSceneRenderer draws (F_0, m). */
 struct vpSceneSnapshot {
   double time{0.0};                          //!< simulated time (s)
   std::vector<vpSnapshotCapsule> capsules;   //!< the arm's collision capsules

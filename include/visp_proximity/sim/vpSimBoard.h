@@ -44,8 +44,8 @@ public:
       finite. */
   static vpHomogeneousMatrix tiltedPose(const vpTranslationVector &center, double tilt);
 
-  bool isValid() const { return m_width > 0.0; }
-  const vpHomogeneousMatrix &get_fMt() const { return m_fMt; }
+  bool isValid() const { return m_width > 0.0; }                 //!< a board was set (a default board has none)
+  const vpHomogeneousMatrix &get_fMt() const { return m_fMt; }  //!< F_T in F_0
   const vpHomogeneousMatrix &get_tMf() const { return m_tMf; }  //!< F_0 in F_T
   double getWidth() const { return m_width; }                    //!< m, along x_T
   double getHeight() const { return m_height; }                  //!< m, along y_T

@@ -26,7 +26,7 @@ enum class vpSimRangeStatus {
 
 /*! One sensor's reading. Distances are along the sensor axis from its origin (m). */
 struct vpSimProximityReading {
-  vpSimRangeStatus status{vpSimRangeStatus::NoHit};
+  vpSimRangeStatus status{vpSimRangeStatus::NoHit};  //!< hit, out of range, or nothing on the ray
   std::optional<double> trueDistance;  //!< noise-free; set for Hit and OutOfRange (ground truth)
   std::optional<double> measured;      //!< noisy reading; set for Hit only (not clamped at 0)
 };
@@ -34,7 +34,7 @@ struct vpSimProximityReading {
 /*! Readings of all sensors sampled at one instant, with the rays in F_0 at that instant. */
 struct vpSimProximityScan {
   double sampleTime{0.0};  //!< simulated time of the sample (s)
-  std::vector<vpSimProximityReading> readings;
+  std::vector<vpSimProximityReading> readings;     //!< one per sensor, in the array's order
   std::vector<std::array<double, 3>> fOrigins;     //!< sensor origins in F_0 (m)
   std::vector<std::array<double, 3>> fDirections;  //!< unit sensor axes in F_0
 
@@ -76,8 +76,8 @@ public:
   /*! \throw vpSimException::badParameter on a bad parameter (names it, its value and the range). */
   vpSimProximitySensors(const vpProximityArray &trueArray, const vpSimProximitySensorsParams &params = vpSimProximitySensorsParams());
 
-  const vpSimProximitySensorsParams &getParams() const { return m_params; }
-  unsigned int size() const { return m_n; }
+  const vpSimProximitySensorsParams &getParams() const { return m_params; }  //!< range, noise, sampling, latency, seed
+  unsigned int size() const { return m_n; }                                  //!< number of sensors
 
   /*! Takes a sample from the platform's current pose and target if one is due. */
   void update(const vpSimSensorPlatform &platform);
