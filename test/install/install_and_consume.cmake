@@ -1,7 +1,8 @@
 # cmake -P script of the install tests (test/install/CMakeLists.txt): installs BUILD_DIR (or a
 # shared build of SOURCE_DIR) into WORK_DIR/prefix and uses it as a user would. MODE:
 #   all        find_package(visp_proximity) with no components: the consumer and the installed example
-#   proximity  COMPONENTS proximity with OpenCV and yaml-cpp disabled (ViSP + Eigen only)
+#   proximity  COMPONENTS proximity with OpenCV and yaml-cpp disabled (ViSP + Eigen only); sim
+#              refused there when required, reported missing when optional
 #   pkgconfig  a program compiled with `pkg-config --cflags --libs visp_proximity` alone
 #   shared     SOURCE_DIR built with BUILD_SHARED_LIBS=ON (the two libraries only), installed; the
 #              consumer and the example against it, the sim component without yaml-cpp
@@ -94,6 +95,15 @@ elseif(MODE STREQUAL "proximity")
     message(FATAL_ERROR "COMPONENTS sim without OpenCV: expected a failure naming OpenCV (rc ${rc}):\n${out}\n${err}")
   endif()
   message(STATUS "COMPONENTS sim without OpenCV refused, as expected")
+  # ... and as an optional component it is only reported missing: the servo library stays usable.
+  file(WRITE "${WORK_DIR}/optional-sim/CMakeLists.txt"
+       "cmake_minimum_required(VERSION 3.16)\nproject(p LANGUAGES CXX)\n"
+       "find_package(visp_proximity REQUIRED COMPONENTS proximity OPTIONAL_COMPONENTS sim)\n"
+       "if(NOT visp_proximity_proximity_FOUND OR visp_proximity_sim_FOUND OR NOT TARGET visp_proximity::proximity\n"
+       "   OR TARGET visp_proximity::sim)\n  message(FATAL_ERROR \"optional sim without OpenCV: wrong result\")\nendif()\n")
+  run(${CMAKE_COMMAND} -S "${WORK_DIR}/optional-sim" -B "${WORK_DIR}/optional-sim/b" -DCMAKE_PREFIX_PATH=${prefix}
+      -DCMAKE_DISABLE_FIND_PACKAGE_OpenCV=ON)
+  message(STATUS "OPTIONAL_COMPONENTS sim without OpenCV: proximity found, sim not, as expected")
 elseif(MODE STREQUAL "pkgconfig")
   set(ENV{PKG_CONFIG_PATH} "${prefix}/lib/pkgconfig")
   run(pkg-config --modversion visp_proximity)
