@@ -3,6 +3,7 @@
 add_library(sim
   vpPandaModel.cpp
   vpRobotPandaSim.cpp
+  vpSimJointConstraint.cpp
   vpSimProximitySensors.cpp
   vpSimKinematicEndEffector.cpp
   vpSceneRenderer.cpp
@@ -16,6 +17,9 @@ target_include_directories(sim PUBLIC
 target_link_libraries(sim PUBLIC proximity visp_robot opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
                           PRIVATE PkgConfig::BULLET yaml-cpp)
 vpprox_set_warnings(sim)
+# The joint rows repeat Bullet's arithmetic to the bit (vpSimJointConstraint.h): no fused multiply-add
+# contraction there, whatever the target architecture.
+set_source_files_properties(vpSimJointConstraint.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Where vpPandaModel::loadDefault() finds panda.yaml. Users of the target get the package's data
 # directory as VISP_PROXIMITY_PACKAGE_DATA_DIR (read by vpPandaModel.h): the installed
 # <prefix>/share/visp_proximity/data (relocated with the package), or the source data/ in this

@@ -13,8 +13,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 #include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
@@ -27,6 +25,7 @@
 
 #include "vpSimCollisionGroups.h"
 #include "vpSimDetail.h"
+#include "vpSimJointConstraint.h"
 #include "vpSimLinalg6.h"
 
 namespace
@@ -81,29 +80,6 @@ Eigen::Matrix3d zTo(const Eigen::Vector3d &a)
   return R;
 }
 
-/*! btMultiBodyJointLimitConstraint with both of its rows on side A of the constraint.
-    Bullet's class puts the upper-bound row's Jacobian (-1 on the joint's dof) on side B of a
-    constraint whose two sides are the same multibody. The PGS solver handles that, but
-    btMultiBodyMLCPConstraintSolver (Bullet 3.24) builds the LCP matrix entry between such a row
-    and a later row from the side-A unit-impulse response only, which is zero for it: the upper
-    limits were decoupled from the motors of the joints after them, and the exact solve of that
-    wrong LCP made a joint resting on its upper limit chatter at +-0.09 rad/s (test_sim_robot
-    LimitConstraintHoldsASaggingJoint). Moving the -1 to side A gives the same row (Bullet adds
-    the two sides' J qdot for the relative velocity and applies the impulse through each side's
-    Jacobian), which both solvers then see correctly. */
-class vpJointLimitConstraint : public btMultiBodyJointLimitConstraint
-{
-public:
-  using btMultiBodyJointLimitConstraint::btMultiBodyJointLimitConstraint;
-  void finalizeMultiDof() override
-  {
-    btMultiBodyJointLimitConstraint::finalizeMultiDof();
-    const int dof = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
-    jacobianB(1)[dof] = 0.0;
-    jacobianA(1)[dof] = -1.0;
-  }
-};
-
 // Group of the validation rays of castRay(..., seeRobot = true) only: the arm's colliders accept
 // it whether or not they collide with the target (sensor rays, kRay, still never see the arm).
 constexpr int kValidationRay = 1 << 11;
@@ -136,8 +112,7 @@ struct vpRobotPandaSim::Impl {
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  std::array<std::unique_ptr<btMultiBodyJointMotor>, 7> motors;
-  std::array<std::unique_ptr<vpJointLimitConstraint>, 7> limits;
+  std::unique_ptr<vpSimJointConstraint> joints;  // the 7 motors and, if enabled, the 7 joint limits
   std::array<btTransform, 7> comMdh;  // DH frame i+1 in the COM frame of Bullet link i
   // target
   std::unique_ptr<btTriangleMesh> targetMesh;
@@ -180,12 +155,8 @@ struct vpRobotPandaSim::Impl {
     if (!world)
       return;
     removeTarget();
-    for (auto &c : limits)
-      if (c)
-        world->removeMultiBodyConstraint(c.get());
-    for (auto &c : motors)
-      if (c)
-        world->removeMultiBodyConstraint(c.get());
+    if (joints)
+      world->removeMultiBodyConstraint(joints.get());
     for (auto &c : colliders)
       world->removeCollisionObject(c.get());
     if (mb)
@@ -326,14 +297,16 @@ void vpRobotPandaSim::Impl::build()
     colliders.push_back(std::move(col));
   }
 
-  for (int i = 0; i < 7; ++i) {
-    motors[i] = std::make_unique<btMultiBodyJointMotor>(mb.get(), i, 0.0, d.tauMax[i] * params.dt);
-    world->addMultiBodyConstraint(motors[i].get());
-    if (params.jointLimitConstraints) {
-      limits[i] = std::make_unique<vpJointLimitConstraint>(mb.get(), i, d.qMin[i], d.qMax[i]);
-      world->addMultiBodyConstraint(limits[i].get());
-    }
-  }
+  // The row order of vpSimJointConstraint assumes the arm's constraints in one island: every link
+  // has a collider (the capsules of data/panda.yaml), which merges them.
+  for (int i = 0; i < 7; ++i)
+    if (!mb->getLink(i).m_collider)
+      throw vpSimException(vpSimException::badState, "vpRobotPandaSim: link " + std::to_string(i + 1) + " has no collision capsule");
+  double maxImpulse[7];
+  for (int i = 0; i < 7; ++i)
+    maxImpulse[i] = d.tauMax[i] * params.dt;
+  joints = std::make_unique<vpSimJointConstraint>(mb.get(), maxImpulse, d.qMin.data(), d.qMax.data(), params.jointLimitConstraints);
+  world->addMultiBodyConstraint(joints.get());
 }
 
 // Steps 1-3 of the class description: command -> joint velocity targets.
@@ -661,7 +634,7 @@ void vpRobotPandaSim::step()
   I.readJoints(q, nullptr);
   I.computeTargets(q, I.lastTargets);
   for (int i = 0; i < 7; ++i)
-    I.motors[i]->setVelocityTarget(I.lastTargets(i), 1.0);
+    I.joints->setVelocityTarget(i, I.lastTargets(i));
   I.world->stepSimulation(I.params.dt, 0, I.params.dt);
   ++I.steps;
 }
@@ -787,7 +760,7 @@ vpColVector vpRobotPandaSim::getMotorTorques() const
 {
   vpColVector tau(7);
   for (unsigned i = 0; i < 7; ++i)
-    tau[i] = m_impl->motors[i]->getAppliedImpulse(0) / m_impl->params.dt;
+    tau[i] = m_impl->joints->getAppliedImpulse(static_cast<int>(i)) / m_impl->params.dt;
   return tau;
 }
 

@@ -5,6 +5,9 @@ vpprox_add_gtest(test_sim_robot SOURCES test_robot.cpp LIBS sim)
 vpprox_add_gtest(test_sim_sensors SOURCES test_sensors.cpp LIBS sim)
 vpprox_add_gtest(test_sim_linalg SOURCES test_sim_linalg.cpp LIBS Eigen3::Eigen)
 target_include_directories(test_sim_linalg PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)  # internal header
+# The joint rows against Bullet's motor and limit constraints, to the bit (internal class; Bullet).
+vpprox_add_gtest(test_sim_joint_constraint SOURCES test_sim_joint_constraint.cpp LIBS sim PkgConfig::BULLET)
+target_include_directories(test_sim_joint_constraint PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
 vpprox_add_gtest(test_sim_kinematic SOURCES test_kinematic.cpp LIBS sim)
 vpprox_add_gtest(test_sim_robot_vprobot SOURCES testRobotPandaSimVpRobot.cpp LIBS sim)
 vpprox_add_gtest(test_sim_paper_scene SOURCES testPandaPaperScene.cpp LIBS sim yaml-cpp)

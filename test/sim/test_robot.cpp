@@ -545,7 +545,7 @@ TEST(RobotPandaSim, TargetPlaneFollowsThePose)
 // blocking of step 3 cannot: the motor has no torque left). The constraint's rows are then active
 // in the LCP. With Bullet's own btMultiBodyJointLimitConstraint the MLCP solver made the joint
 // chatter on the limit at +-0.087 rad/s with the motor alternating between -5 and +5 Nm, and fell
-// back to PGS 34 times (see vpJointLimitConstraint in vpRobotPandaSim.cpp); the joint must now
+// back to PGS 34 times (see src/sim/vpSimJointConstraint.h); the joint must now
 // come to rest on the limit like it does with PGS.
 TEST(RobotPandaSim, LimitConstraintHoldsASaggingJoint)
 {
