@@ -80,6 +80,53 @@ Eigen::Matrix3d zTo(const Eigen::Vector3d &a)
   return R;
 }
 
+/*! Bullet's multibody world, less the two parts of a step that only serve collisions when no
+    collision pair can form: with arm-board contact off, the arm's colliders accept only the
+    validation rays and the board only the sensor rays (their filters), so the broadphase never
+    makes a pair and the narrow phase has nothing to do. Then the step skips
+    - the collision detection (AABB update, broadphase, narrow phase): it would find nothing; the
+      validation rays of castRay(..., true) update the AABBs themselves before their ray test;
+    - the prediction of the link transforms (predictMultiBodyTransforms: the colliders'
+      interpolation transforms, which only continuous collision detection of a pair reads),
+      except what it does for a sleeping multibody (velocities cleared), kept as it was.
+    The dynamics are the same operations on the same numbers. With contact on, nothing is skipped. */
+class vpSimWorld : public btMultiBodyDynamicsWorld
+{
+public:
+  vpSimWorld(btDispatcher *dispatcher, btBroadphaseInterface *broadphase, btMultiBodyConstraintSolver *solver,
+             btCollisionConfiguration *config, bool collisions)
+    : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config), m_collisions(collisions)
+  {
+  }
+  void performDiscreteCollisionDetection() override
+  {
+    if (m_collisions)
+      btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
+  }
+
+protected:
+  void predictUnconstraintMotion(btScalar timeStep) override
+  {
+    if (m_collisions) {
+      btMultiBodyDynamicsWorld::predictUnconstraintMotion(timeStep);
+      return;
+    }
+    btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);  // rigid bodies (there are none)
+    for (int b = 0; b < m_multiBodies.size(); ++b) {
+      btMultiBody *body = m_multiBodies[b];
+      bool sleeping = body->getBaseCollider() && body->getBaseCollider()->getActivationState() == ISLAND_SLEEPING;
+      for (int l = 0; l < body->getNumLinks(); ++l)
+        if (body->getLink(l).m_collider && body->getLink(l).m_collider->getActivationState() == ISLAND_SLEEPING)
+          sleeping = true;
+      if (sleeping)
+        body->clearVelocities();
+    }
+  }
+
+private:
+  bool m_collisions;
+};
+
 // Group of the validation rays of castRay(..., seeRobot = true) only: the arm's colliders accept
 // it whether or not they collide with the target (sensor rays, kRay, still never see the arm).
 constexpr int kValidationRay = 1 << 11;
@@ -108,7 +155,7 @@ struct vpRobotPandaSim::Impl {
   std::unique_ptr<btMLCPSolverInterface> mlcpSolver;  // used by solver (MLCP only): outlives it
   std::unique_ptr<btMultiBodyConstraintSolver> solver;  // used by world: outlives it
   btMultiBodyMLCPConstraintSolver *mlcp{nullptr};       // solver.get() when MLCP, else null
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<vpSimWorld> world;
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
@@ -215,7 +262,7 @@ void vpRobotPandaSim::Impl::build()
   } else {
     solver = std::make_unique<btMultiBodyConstraintSolver>();
   }
-  world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get());
+  world = std::make_unique<vpSimWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get(), params.robotTargetContact);
   world->setGravity(btVector3(0, 0, -params.gravity));
   world->getSolverInfo().m_numIterations = params.solverIterations;
   world->getSolverInfo().m_leastSquaresResidualThreshold = params.solverResidualThreshold;
