@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Benchmarks of issue 7: builds in Release, runs vpprox_bench (control step vs vpServo, the closed
-# loop against a bare Bullet step, real-time factor) and times the 16-run suite with 1 and 2 jobs.
+# loop against a bare Bullet step, real-time factor), prints the real-time factor of case I (issue
+# 20) and times the 16-run suite with 1 and 2 jobs.
 #   scripts/bench.sh                     # everything, build in build-bench/, results in results/
 #   BUILD_DIR=... REPS=5 scripts/bench.sh
 #   BENCH_FILTER='BM_ControlStep' scripts/bench.sh   # only some benchmarks (suite timing still runs)
@@ -34,6 +35,33 @@ bench_args=(--benchmark_repetitions="$REPS" --benchmark_enable_random_interleavi
             --benchmark_report_aggregates_only=false --benchmark_out="$RESULTS/bench.json" --benchmark_out_format=json)
 [ -n "${BENCH_FILTER:-}" ] && bench_args+=(--benchmark_filter="$BENCH_FILTER")
 "$BUILD_DIR/bench/vpprox_bench" "${bench_args[@]}" --benchmark_color=false | tee "$RESULTS/bench.txt"
+
+# Real-time factor of case I (issue 20): the real runner on config/paper.yaml case 1 (minimal array,
+# classical law, 10 s simulated, CSV to /dev/null), one core: simulated s per wall-clock s, median of
+# the repetitions of BM_RunCase/case:1 (measured again on its own when BENCH_FILTER left it out).
+rtf_json="$RESULTS/bench.json"
+if ! grep -q '"BM_RunCase/case:1/iterations:2"' "$rtf_json" 2> /dev/null; then
+  rtf_json="$RESULTS/bench_rtf.json"
+  "$BUILD_DIR/bench/vpprox_bench" --benchmark_filter='BM_RunCase/case:1/' --benchmark_repetitions="$REPS" \
+    --benchmark_out="$rtf_json" --benchmark_out_format=json > /dev/null
+fi
+/usr/bin/python3 - "$rtf_json" <<'PY' | tee -a "$RESULTS/bench.txt"
+import json, statistics, sys
+runs = [b for b in json.load(open(sys.argv[1]))["benchmarks"]
+        if b.get("run_name") == "BM_RunCase/case:1/iterations:2" and b.get("run_type") == "iteration"]
+if not runs:
+    print("real-time factor, case I: BM_RunCase/case:1 did not run")
+    sys.exit(0)
+scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+sim = runs[0]["simulated_s"]
+wall = statistics.median(b["real_time"] * scale[b["time_unit"]] for b in runs)
+cpu = statistics.median(b["cpu_time"] * scale[b["time_unit"]] for b in runs)
+# The target is judged on CPU time, the work of one core; the wall clock equals it only when no
+# other process shares the core (on this shared VM it often does).
+print("real-time factor, case I (runCase, config/paper.yaml case 1, %.2f s simulated, one core, median of %d): "
+      "%.1f (CPU time), %.1f (wall clock)  target >= 100 (CPU time): %s" % (sim, len(runs), sim / cpu, sim / wall,
+                                                                          "met" if sim / cpu >= 100 else "MISSED"))
+PY
 
 if [ "${SKIP_SUITE:-0}" != 1 ]; then
   if [ "$have_case" = 1 ] && [ -x "$BUILD_DIR/apps/vpprox_case" ]; then
