@@ -28,7 +28,7 @@ vpSimJointConstraint::vpSimJointConstraint(btMultiBody *body, const double *maxM
                                            const double *qMax, bool withLimits)
   : btMultiBodyConstraint(body, body, 0, body->getLink(0).m_parent, kJoints * (withLimits ? 3 : 1), true,
                           MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
-    m_withLimits(withLimits), m_numUnits(withLimits ? 2 * kJoints : kJoints)
+    m_numUnits(withLimits ? 2 * kJoints : kJoints)
 {
   for (std::size_t i = 0; i < kJoints; ++i) {
     m_maxMotorImpulse[i] = maxMotorImpulse[i];

@@ -83,7 +83,6 @@ private:
   std::array<double, kJoints> m_target{};
   std::array<double, kJoints> m_maxMotorImpulse{};
   std::array<double, kJoints> m_qMin{}, m_qMax{};
-  bool m_withLimits;
   // The former constraints in solver order: joint j's motor as j, its limit as kJoints + j.
   std::array<int, 2 * kJoints> m_order{};
   int m_numUnits;
