@@ -32,6 +32,7 @@
 #include <casestudy/vpCaseRunner.h>
 #include <casestudy/vpClosedLoop.h>
 #include <casestudy/vpOutputFile.h>
+#include <casestudy/vpSchemaDoc.h>
 
 namespace fs = std::filesystem;
 
@@ -162,9 +163,12 @@ int main(int argc, char **argv)
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> sets;
   app.add_option("--config,-c", configPath, "configuration file (YAML)")->capture_default_str();
-  app.add_option("--case", caseId, "case id of the configuration, in [1, 1000] (the paper: 1..4, Section IV-A..D); "
-                                   "with --all: only this case")
-      ->check(CLI::Range(1, 1000));
+  // The id range is the schema's (cases[].id): any id a configuration may hold can be selected.
+  const auto idRange = vpCaseConfigIntegerRange("cases[].id");
+  app.add_option("--case", caseId, "case id of the configuration, in [" + std::to_string(idRange.first) + ", " +
+                                       std::to_string(idRange.second) +
+                                       "] (the paper: 1..4, Section IV-A..D); with --all: only this case")
+      ->check(CLI::Range(static_cast<int>(idRange.first), static_cast<int>(idRange.second)));
   app.add_option("--array", array, "array name of the configuration (the paper: minimal | redundant); with --all: only "
                                    "this array");
   app.add_option("--law", law, "classical | new")->check(CLI::IsMember({"classical", "new"}));
@@ -180,6 +184,11 @@ int main(int argc, char **argv)
       ->check(CLI::Range(1.0, 100.0));
   app.add_option("--jobs,-j", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_flag("--quiet,-q", quiet, "no progress lines");
+  std::string printSchema;
+  app.add_option("--print-schema", printSchema,
+                 "print the reference generated from the input files' schemas and exit: config (the README's "
+                 "configuration table), panda (its robot data table) or dict (test/fuzz/config.dict)")
+      ->check(CLI::IsMember({"config", "panda", "dict"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {
@@ -187,6 +196,10 @@ int main(int argc, char **argv)
     return code == 0 ? kExitOk : kExitBadInput;
   }
 
+  if (!printSchema.empty()) {
+    std::cout << (printSchema == "dict" ? vpSchemaFuzzDictionary() : vpSchemaMarkdown(printSchema));
+    return std::cout.flush() ? kExitOk : kExitWrite;
+  }
   if (!all && (caseId == 0 || array.empty() || law.empty())) {
     std::cerr << "vpprox_case: give --all, or --case K --array A --law L (see --help)\n";
     return kExitBadInput;
@@ -194,7 +207,7 @@ int main(int argc, char **argv)
   vpCaseConfig cfg;
   try {
     cfg = loadCaseConfig(configPath);
-    for (const std::string &s : sets) applyOverride(cfg, s);
+    applyOverrides(cfg, sets);  // all applied, then validated once: their order does not matter
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_case: configuration error: " << ex.what() << "\n";
     return kExitBadInput;

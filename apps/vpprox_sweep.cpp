@@ -53,7 +53,7 @@ struct Command {
 std::pair<vpCaseConfig, vpSweepSpec> load(const Command &c)
 {
   vpCaseConfig cfg = loadCaseConfig(c.configPath);
-  for (const std::string &s : c.sets) applyOverride(cfg, s);
+  applyOverrides(cfg, c.sets);
   vpSweepSpec spec = loadSweep(c.sweepPath, cfg);
   return {cfg, spec};
 }

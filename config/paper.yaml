@@ -107,7 +107,7 @@ cases:
 
 # ---------------------------------------------------------------------------------------------
 # control:
-#   lambda:      gain, > 0 (Section IV: 0.8 for both laws)
+#   lambda:      gain (1/s), in (0, 1000] (Section IV: 0.8 for both laws); the bound keeps the twist finite
 #   laws:        list of laws run for every case and array: classical (v = -lambda L^+ e, eq. (12),
 #                (19)) and/or new (v = -lambda L^- e, Section III-B); non-empty, no repeats
 #   period_s:    control period (s), >= robot.physics_dt_s and a multiple of it, <= 0.1.

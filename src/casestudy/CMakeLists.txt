@@ -9,9 +9,9 @@ add_library(casestudy STATIC
   vpCaseNormalEstimate.cpp
   vpCsvLog.cpp
   vpOutputFile.cpp
-  vpYamlRead.cpp
   vpCasePrediction.cpp
   vpSweep.cpp
+  vpSchemaDoc.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(casestudy PUBLIC proximity sim yaml-cpp PRIVATE Eigen3::Eigen)

@@ -1,17 +1,17 @@
 // Loader and validator of the case-study configuration (config/paper.yaml), see vpCaseConfig.h.
-// Every key is read through a schema-driven walker: each map lists the keys it allows, each value
-// is checked for its type and range, and the first problem throws a vpConfigError naming the file
-// (with the line when known), the key, the value and what is allowed.
+// Every key is one entry of the schema below (path, type, range, default, unit, doc and the
+// setter that stores it); vpYamlSchema::Schema walks the document with it, then checks the
+// cross-key rules that follow it. The same table prints the README's configuration reference and
+// the fuzz dictionary (vpCaseConfigSchemaMarkdown, vpCaseConfigFuzzWords). Adding a key is adding
+// one entry.
 #include <casestudy/vpCaseConfig.h>
 
 #include "vpYamlRead.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
@@ -25,257 +25,161 @@
 const double kPandaQMin[7] = {-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973};
 const double kPandaQMax[7] = {2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973};
 
-std::size_t vpEditDistance(const std::string &a, const std::string &b)
-{
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j)
-    prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
+std::size_t vpEditDistance(const std::string &a, const std::string &b) { return vpYamlSchema::editDistance(a, b); }
 
 namespace
 {
-// The strict readers (Reader, MapView, readNumber, ...) shared with the sweep-file loader.
 using namespace vpYamlRead;
+using vpYamlSchema::Kind;
+using vpYamlSchema::Value;
+using vpYamlSchema::Where;
+using E = vpYamlSchema::Entry<vpCaseConfig>;
+using CaseSchema = vpYamlSchema::Schema<vpCaseConfig>;
 
-constexpr std::size_t kMaxSensors = 16;           // vpProximityKernel::kMaxSensors
+constexpr std::size_t kMaxSensors = 16;  // vpProximityKernel::kMaxSensors
 constexpr double kPi = 3.14159265358979323846;
 
 // ------------------------------------------------------------------------------------------
-// The schema
+// Entry builders: a field reference F(c, w) -> T& receives the value read.
 // ------------------------------------------------------------------------------------------
-
-vpCaseArrayConfig readArray(const Reader &R, const std::string &name, const YAML::Node &n, const std::string &path)
+template <class F> E number(std::string p, vpYamlSchema::Range r, std::string unit, std::string doc, F ref)
 {
-  vpCaseArrayConfig a;
-  a.name = name;
-  MapView m(R, n, path, {"sensors", "C"});
-  const auto sensors = readList(R, m.req("sensors", "a list of 3 to 16 sensors {r, d, alpha_deg, ring}"),
-                                m.child("sensors"), 3, kMaxSensors, "sensors {r, d, alpha_deg, ring}");
-  for (std::size_t i = 0; i < sensors.size(); ++i) {
-    const std::string sp = indexPath(m.child("sensors"), i);
-    MapView s(R, sensors[i], sp, {"r", "d", "alpha_deg", "ring"});
-    vpCaseSensorExtrinsics e;
-    e.r = readNumber(R, s.req("r", Range(closed(0.0, 1.0)).text()), s.child("r"), closed(0.0, 1.0));
-    e.d = readNumber(R, s.req("d", Range(closed(-1.0, 1.0)).text()), s.child("d"), closed(-1.0, 1.0));
-    e.alpha = readNumber(R, s.req("alpha_deg", Range(closed(-360.0, 360.0)).text()), s.child("alpha_deg"),
-                         closed(-360.0, 360.0)) *
-              kPi / 180.0;
-    const YAML::Node ring = s.get("ring");
-    e.ring = ring.IsDefined() ? static_cast<int>(readInteger(R, ring, s.child("ring"), 1, kMaxSensors)) : 1;
-    a.sensors.push_back(e);
-  }
-  const std::size_t N = a.sensors.size();
-  const YAML::Node C = m.get("C");
-  if (!C.IsDefined()) {
-    if (N != 3)
-      R.fail(n, m.child("C"), "missing required key for an array of " + std::to_string(N) +
-                                  " sensors; allowed: 3 rows of " + std::to_string(N) + " numbers (rank 3)");
-    a.C = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  } else {
-    const auto rows = readList(R, C, m.child("C"), 3, 3, "rows of " + std::to_string(N) + " numbers");
-    for (std::size_t i = 0; i < 3; ++i) {
-      const std::string rp = indexPath(m.child("C"), i);
-      const auto row = readList(R, rows[i], rp, N, N, "numbers (one per sensor)");
-      std::vector<double> r;
-      for (std::size_t j = 0; j < N; ++j)
-        r.push_back(readNumber(R, row[j], indexPath(rp, j), closed(-1e6, 1e6)));
-      a.C.push_back(r);
-    }
-    Eigen::MatrixXd M(3, static_cast<Eigen::Index>(N));
-    for (std::size_t i = 0; i < 3; ++i)
-      for (std::size_t j = 0; j < N; ++j)
-        M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = a.C[i][j];
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
-    const auto sv = svd.singularValues();
-    if (!(sv(0) > 0.0) || !(sv(2) > 1e-9 * sv(0)))
-      R.fail(C, m.child("C"), "value is a matrix of rank < 3 (singular values " + fmtNum(sv(0)) + ", " +
-                                  fmtNum(sv(1)) + ", " + fmtNum(sv(2)) + "); allowed: a 3x" + std::to_string(N) +
-                                  " matrix of rank 3");
-  }
-  return a;
+  E e = E::make(std::move(p), Kind::number);
+  e.range = r;
+  e.unit = std::move(unit);
+  e.doc = std::move(doc);
+  e.set = [ref](vpCaseConfig &c, const Value &v, const Where &w) { ref(c, w) = v.x; };
+  return e;
 }
-
-vpCaseModelError readModelError(const Reader &R, const YAML::Node &n, const std::string &path,
-                                const vpCaseArrayConfig &array)
+template <class F> E numbers(std::string p, std::size_t n, vpYamlSchema::Range r, std::string unit, std::string doc, F ref)
 {
-  vpCaseModelError e;
-  const std::size_t N = array.sensors.size();
-  MapView m(R, n, path, {"alpha_offset_deg", "ring_alpha_offset_deg", "r_scale", "d_scale"});
-  const Range offR = closed(-180.0, 180.0);
-  const YAML::Node per = m.get("alpha_offset_deg");
-  const YAML::Node ring = m.get("ring_alpha_offset_deg");
-  if (per.IsDefined() && ring.IsDefined())
-    R.fail(ring, m.child("ring_alpha_offset_deg"),
-           "given together with '" + m.child("alpha_offset_deg") + "'; allowed: at most one of the two");
-  e.alpha_offset_deg.assign(N, 0.0);
-  if (per.IsDefined()) {
-    const auto items = readList(R, per, m.child("alpha_offset_deg"), N, N,
-                                "offsets (deg), one per sensor of array '" + array.name + "'");
-    for (std::size_t i = 0; i < N; ++i)
-      e.alpha_offset_deg[i] = readNumber(R, items[i], indexPath(m.child("alpha_offset_deg"), i), offR);
-  } else if (ring.IsDefined()) {
-    int nRings = 0;
-    for (const auto &s : array.sensors)
-      nRings = std::max(nRings, s.ring);
-    const auto items = readList(R, ring, m.child("ring_alpha_offset_deg"), static_cast<std::size_t>(nRings),
-                                static_cast<std::size_t>(nRings),
-                                "offsets (deg), one per ring of array '" + array.name + "'");
-    for (std::size_t i = 0; i < N; ++i)
-      e.alpha_offset_deg[i] = readNumber(R, items[static_cast<std::size_t>(array.sensors[i].ring - 1)],
-                                         indexPath(m.child("ring_alpha_offset_deg"),
-                                                   static_cast<std::size_t>(array.sensors[i].ring - 1)),
-                                         offR);
-  }
-  const YAML::Node rs = m.get("r_scale");
-  if (rs.IsDefined())
-    e.r_scale = readNumber(R, rs, m.child("r_scale"), openClosed(0.0, 10.0));
-  const YAML::Node ds = m.get("d_scale");
-  if (ds.IsDefined())
-    e.d_scale = readNumber(R, ds, m.child("d_scale"), openClosed(0.0, 10.0));
+  E e = E::make(std::move(p), Kind::numbers);
+  e.lo = e.hi = static_cast<long long>(n);
+  e.range = r;
+  e.unit = std::move(unit);
+  e.doc = std::move(doc);
+  e.set = [ref](vpCaseConfig &c, const Value &v, const Where &w) {
+    double *out = ref(c, w);
+    for (std::size_t i = 0; i < v.v.size(); ++i)
+      out[i] = v.v[i];
+  };
+  return e;
+}
+template <class F> E integer(std::string p, long long lo, long long hi, std::string doc, F ref)
+{
+  E e = E::make(std::move(p), Kind::integer);
+  e.lo = lo;
+  e.hi = hi;
+  e.doc = std::move(doc);
+  e.set = [ref](vpCaseConfig &c, const Value &v, const Where &w) { ref(c, w, v.i); };
+  return e;
+}
+E mapOf(std::string p, std::string doc)
+{
+  E e = E::make(std::move(p), Kind::map);
+  e.doc = std::move(doc);
   return e;
 }
 
-vpCaseDefinition readCase(const Reader &R, const YAML::Node &n, const std::string &path,
-                          const std::vector<vpCaseArrayConfig> &arrays)
+#define VP_FIELD(expr) [](vpCaseConfig & c, const Where &) -> auto & { return c.expr; }
+
+vpCaseArrayConfig &arrayOf(vpCaseConfig &c, const Where &w)
 {
-  vpCaseDefinition c;
-  MapView m(R, n, path, {"id", "name", "description", "normal_error_deg", "normal_estimate", "model_errors"});
-  c.id = static_cast<int>(readInteger(R, m.req("id", "an integer in [1, 1000]"), m.child("id"), 1, 1000));
-  const std::string nameAllowed = "1 to 64 characters among a-z 0-9 _ -";
-  c.name = readString(R, m.req("name", nameAllowed), m.child("name"), nameAllowed, 64, true);
-  const YAML::Node desc = m.get("description");
-  if (desc.IsDefined())
-    c.description = readString(R, desc, m.child("description"), "a text of 1 to 500 characters", 500, false);
-  const YAML::Node th = m.get("normal_error_deg");
-  if (th.IsDefined())
-    c.normal_error_deg = readNumber(R, th, m.child("normal_error_deg"), open(-90.0, 90.0));
-  const YAML::Node ne = m.get("normal_estimate");
-  if (ne.IsDefined()) {
-    const std::string v = readEnum(R, ne, m.child("normal_estimate"), vpNormalEstimateNames());
-    c.normal_estimate = *parseNormalEstimate(v);
-  }
-  const YAML::Node me = m.get("model_errors");
-  if (me.IsDefined() && !me.IsNull()) {
-    MapView em(R, me, m.child("model_errors"), {});
-    std::vector<std::string> names;
-    for (const auto &a : arrays)
-      names.push_back(a.name);
-    for (const auto &kv : em.entries()) {
-      const auto it = std::find_if(arrays.begin(), arrays.end(), [&](const vpCaseArrayConfig &a) { return a.name == kv.first; });
-      if (it == arrays.end())
-        throw vpConfigError(R.location(em.keyNode(kv.first), em.child(kv.first)) + ": unknown key '" +
-                            printable(em.child(kv.first)) + "' (no such array); did you mean '" +
-                            em.child(closest(kv.first, names)) + "'? (allowed here: the arrays " + joinList(names) + ")");
-      c.model_errors.emplace_back(kv.first, readModelError(R, kv.second, em.child(kv.first), *it));
-    }
-  }
-  return c;
+  for (auto &a : c.arrays)
+    if (a.name == w.wild.at(0))
+      return a;
+  throw std::logic_error("array " + w.wild.at(0) + " not created");
+}
+vpCaseSensorExtrinsics &sensorOf(vpCaseConfig &c, const Where &w) { return arrayOf(c, w).sensors.at(w.index(1)); }
+vpCaseDefinition &caseOf(vpCaseConfig &c, const Where &w) { return c.cases.at(w.index(0)); }
+vpCaseModelError &modelErrorOf(vpCaseConfig &c, const Where &w) { return caseOf(c, w).model_errors.back().second; }
+const vpCaseArrayConfig &modelErrorArray(const vpCaseConfig &c, const Where &w)
+{
+  const std::string &name = w.wild.at(1);
+  return *std::find_if(c.arrays.begin(), c.arrays.end(), [&](const vpCaseArrayConfig &a) { return a.name == name; });
 }
 
-void readControl(const Reader &R, MapView &root, vpCaseConfig &cfg)
+// The combination matrix C of an array: 3 rows of N numbers and rank 3; optional for N = 3 (I3).
+void readC(vpCaseConfig &cfg, const Value &v, const Where &w)
 {
-  MapView m(R, root.req("control", "a map {lambda, laws, period_s, duration_s, interaction}"), "control",
-            {"lambda", "laws", "period_s", "duration_s", "interaction"});
-  cfg.control.lambda = readNumber(R, m.req("lambda", gt(0).text()), "control.lambda", gt(0.0));
+  vpCaseArrayConfig &a = arrayOf(cfg, w);
+  const std::size_t N = a.sensors.size();
+  if (!v.present) {
+    if (N != 3)
+      w.R.fail(w.parent, w.path, "missing required key for an array of " + std::to_string(N) +
+                                     " sensors; allowed: 3 rows of " + std::to_string(N) + " numbers (rank 3)");
+    a.C = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    return;
+  }
+  const auto rows = readList(w.R, v.node, w.path, 3, 3, "rows of " + std::to_string(N) + " numbers");
+  a.C.clear();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string rp = indexPath(w.path, i);
+    const auto row = readList(w.R, rows[i], rp, N, N, "numbers (one per sensor)");
+    std::vector<double> r;
+    for (std::size_t j = 0; j < N; ++j)
+      r.push_back(readNumber(w.R, row[j], indexPath(rp, j), closed(-1e6, 1e6)));
+    a.C.push_back(r);
+  }
+  Eigen::MatrixXd M(3, static_cast<Eigen::Index>(N));
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < N; ++j)
+      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = a.C[i][j];
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
+  const auto sv = svd.singularValues();
+  if (!(sv(0) > 0.0) || !(sv(2) > 1e-9 * sv(0)))
+    w.fail("value is a matrix of rank < 3 (singular values " + fmtNum(sv(0)) + ", " + fmtNum(sv(1)) + ", " +
+           fmtNum(sv(2)) + "); allowed: a 3x" + std::to_string(N) + " matrix of rank 3");
+}
+
+// Per-sensor or per-ring alpha offsets of a model error (at most one of the two).
+void readOffsets(vpCaseConfig &cfg, const Value &v, const Where &w, bool perRing)
+{
+  if (!v.present)
+    return;
+  const vpCaseArrayConfig &array = modelErrorArray(cfg, w);
+  vpCaseModelError &e = modelErrorOf(cfg, w);
+  const std::size_t N = array.sensors.size();
+  const vpYamlSchema::Range offR = closed(-180.0, 180.0);
+  if (!perRing) {
+    const auto items = readList(w.R, v.node, w.path, N, N, "offsets (deg), one per sensor of array '" + array.name + "'");
+    for (std::size_t i = 0; i < N; ++i)
+      e.alpha_offset_deg[i] = readNumber(w.R, items[i], indexPath(w.path, i), offR);
+    return;
+  }
+  if (w.parent.IsMap() && w.parent["alpha_offset_deg"].IsDefined()) {
+    const std::string sibling = w.path.substr(0, w.path.rfind('.')) + ".alpha_offset_deg";
+    w.fail("given together with '" + sibling + "'; allowed: at most one of the two");
+  }
+  int nRings = 0;
+  for (const auto &s : array.sensors)
+    nRings = std::max(nRings, s.ring);
+  const auto items = readList(w.R, v.node, w.path, static_cast<std::size_t>(nRings), static_cast<std::size_t>(nRings),
+                              "offsets (deg), one per ring of array '" + array.name + "'");
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::size_t k = static_cast<std::size_t>(array.sensors[i].ring - 1);
+    e.alpha_offset_deg[i] = readNumber(w.R, items[k], indexPath(w.path, k), offR);
+  }
+}
+
+void readLaws(vpCaseConfig &cfg, const Value &v, const Where &w)
+{
   const std::vector<std::string> lawNames = {"classical", "new"};
-  const YAML::Node laws = m.get("laws");
   cfg.control.laws.clear();
-  if (laws.IsDefined()) {
-    const auto items = readList(R, laws, "control.laws", 1, 2, "laws among classical, new");
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string p = indexPath("control.laws", i);
-      const vpCaseLaw law = readEnum(R, items[i], p, lawNames) == "classical" ? vpCaseLaw::classical : vpCaseLaw::newLaw;
-      if (std::find(cfg.control.laws.begin(), cfg.control.laws.end(), law) != cfg.control.laws.end())
-        R.fail(items[i], p, "value '" + items[i].Scalar() + "' is repeated; allowed: each law at most once");
-      cfg.control.laws.push_back(law);
-    }
-  } else {
-    cfg.control.laws = {vpCaseLaw::classical, vpCaseLaw::newLaw};
-  }
-  cfg.control.period_s = readNumber(R, m.req("period_s", openClosed(0, 0.1).text()), "control.period_s", openClosed(0.0, 0.1));
-  cfg.control.duration_s =
-    readNumber(R, m.req("duration_s", openClosed(0, 3600).text()), "control.duration_s", openClosed(0.0, 3600.0));
-  const YAML::Node inter = m.get("interaction");
-  if (inter.IsDefined()) {
-    // vpServoProximity evaluates L_e at the current or at the desired readings (as vpServo's
-    // CURRENT / DESIRED); a mean of both is not offered by the task class, so it is not accepted.
-    const std::string s = readEnum(R, inter, "control.interaction", {"current", "desired"});
-    cfg.control.interaction = s == "current" ? vpCaseInteraction::current : vpCaseInteraction::desired;
+  const auto items = readList(w.R, v.node, w.path, 1, 2, "laws among classical, new");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string p = indexPath(w.path, i);
+    const vpCaseLaw law = readEnum(w.R, items[i], p, lawNames) == "classical" ? vpCaseLaw::classical : vpCaseLaw::newLaw;
+    if (std::find(cfg.control.laws.begin(), cfg.control.laws.end(), law) != cfg.control.laws.end())
+      w.R.fail(items[i], p, "value '" + items[i].Scalar() + "' is repeated; allowed: each law at most once");
+    cfg.control.laws.push_back(law);
   }
 }
 
-void readSensors(const Reader &R, MapView &root, vpCaseConfig &cfg)
+void readQ0(vpCaseConfig &cfg, const Value &v, const Where &)
 {
-  MapView m(R, root.req("sensors", "a map {noise_amplitude_m, max_range_m, sampling_period_s, latency_s, seed}"),
-            "sensors", {"noise_amplitude_m", "max_range_m", "sampling_period_s", "latency_s", "seed"});
-  cfg.sensors.noise_amplitude_m =
-    readNumber(R, m.req("noise_amplitude_m", closed(0, 0.1).text()), "sensors.noise_amplitude_m", closed(0.0, 0.1));
-  cfg.sensors.max_range_m =
-    readNumber(R, m.req("max_range_m", openClosed(0, 10).text()), "sensors.max_range_m", openClosed(0.0, 10.0));
-  cfg.sensors.sampling_period_s = readNumber(R, m.req("sampling_period_s", openClosed(0, 1).text()),
-                                             "sensors.sampling_period_s", openClosed(0.0, 1.0));
-  const YAML::Node lat = m.get("latency_s");
-  cfg.sensors.latency_s = lat.IsDefined() ? readNumber(R, lat, "sensors.latency_s", closed(0.0, 1.0)) : 0.0;
-  cfg.sensors.seed = static_cast<std::uint32_t>(
-    readInteger(R, m.req("seed", "an integer in [0, 4294967295]"), "sensors.seed", 0, 4294967295LL));
-}
-
-void readScene(const Reader &R, MapView &root, vpCaseConfig &cfg)
-{
-  MapView m(R, root.req("scene", "a map {target}"), "scene", {"target"});
-  MapView t(R, m.req("target", "a map {position_m, size_m, tilt_deg}"), "scene.target",
-            {"position_m", "size_m", "tilt_deg"});
-  readVector(R, t.req("position_m", "3 numbers in [-3, 3]"), "scene.target.position_m", cfg.scene.position_m, 3,
-             closed(-3.0, 3.0));
-  readVector(R, t.req("size_m", "2 numbers in (0, 5]"), "scene.target.size_m", cfg.scene.size_m, 2,
-             openClosed(0.0, 5.0));
-  cfg.scene.tilt_deg = readNumber(R, t.req("tilt_deg", open(-90, 90).text()), "scene.target.tilt_deg", open(-90.0, 90.0));
-}
-
-void readRobot(const Reader &R, MapView &root, vpCaseConfig &cfg)
-{
-  MapView m(R, root.req("robot", "a map {model_file, q0_rad, mount, physics_dt_s, solver_iterations}"), "robot",
-            {"model_file", "q0_rad", "mount", "physics_dt_s", "solver_iterations"});
-  cfg.robot.model_file = readString(R, m.req("model_file", "a path relative to the repository"), "robot.model_file",
-                                    "a path of 1 to 4096 characters, relative to the repository", 4096, false);
-  const YAML::Node q0 = m.req("q0_rad", "7 joint values (rad) within the Panda limits");
-  const auto items = readList(R, q0, "robot.q0_rad", 7, 7, "joint values (rad)");
   for (std::size_t i = 0; i < 7; ++i)
-    cfg.robot.q0_rad[i] = readNumber(R, items[i], indexPath("robot.q0_rad", i), closed(kPandaQMin[i], kPandaQMax[i]),
-                                     " (Panda joint " + std::to_string(i + 1) + " limits, rad)");
-  MapView mount(R, m.req("mount", "a map {translation_m, rxyz_deg}"), "robot.mount",
-                {"translation_m", "rxyz_deg"});
-  readVector(R, mount.req("translation_m", "3 numbers in [-0.5, 0.5]"), "robot.mount.translation_m",
-             cfg.robot.mount_translation_m, 3, closed(-0.5, 0.5));
-  readVector(R, mount.req("rxyz_deg", "3 angles in [-360, 360]"), "robot.mount.rxyz_deg", cfg.robot.mount_rxyz_deg, 3,
-             closed(-360.0, 360.0));
-  cfg.robot.physics_dt_s =
-    readNumber(R, m.req("physics_dt_s", openClosed(0, 0.01).text()), "robot.physics_dt_s", openClosed(0.0, 0.01));
-  cfg.robot.solver_iterations = static_cast<int>(
-    readInteger(R, m.req("solver_iterations", "an integer in [1, 1000]"), "robot.solver_iterations", 1, 1000));
-}
-
-void readStop(const Reader &R, MapView &root, vpCaseConfig &cfg)
-{
-  MapView m(R, root.req("stop", "a map {convergence_threshold_m, convergence_hold_s, divergence_factor, end_on_convergence}"),
-            "stop", {"convergence_threshold_m", "convergence_hold_s", "divergence_factor", "end_on_convergence"});
-  cfg.stop.convergence_threshold_m = readNumber(R, m.req("convergence_threshold_m", openClosed(0, 1).text()),
-                                                "stop.convergence_threshold_m", openClosed(0.0, 1.0));
-  cfg.stop.convergence_hold_s =
-    readNumber(R, m.req("convergence_hold_s", gt(0).text()), "stop.convergence_hold_s", gt(0.0));
-  cfg.stop.divergence_factor =
-    readNumber(R, m.req("divergence_factor", open(1, 1e6).text()), "stop.divergence_factor", open(1.0, 1e6));
-  const YAML::Node eoc = m.get("end_on_convergence");
-  cfg.stop.end_on_convergence = eoc.IsDefined() ? readBool(R, eoc, "stop.end_on_convergence") : false;
+    cfg.robot.q0_rad[i] = v.v[i];
 }
 
 // Is x a positive integer multiple of the step dt (to 1e-6 of a step)?
@@ -285,105 +189,397 @@ bool isMultiple(double x, double dt)
   return std::fabs(k - std::round(k)) < 1e-6 && std::round(k) >= 1.0;
 }
 
-// Checks across keys, after every key has its own type and range.
-void crossCheck(const Reader &R, const YAML::Node &doc, vpCaseConfig &cfg)
-{
-  auto at = [&](const std::string &path) {
-    // the node of a dotted path without indices, for the line number
-    YAML::Node n(doc);
-    std::stringstream ss(path);
-    std::string seg;
-    while (std::getline(ss, seg, '.')) {
-      if (!n.IsMap())
-        break;
-      YAML::Node next = n[seg];
-      if (!next.IsDefined())
-        break;
-      n.reset(next);
-    }
-    return n;
-  };
-  const double dt = cfg.robot.physics_dt_s;
-  const std::string dtText = fmtNum(dt) + " s (robot.physics_dt_s)";
-  if (!isMultiple(cfg.control.period_s, dt))
-    R.fail(at("control.period_s"), "control.period_s",
-           "value " + fmtNum(cfg.control.period_s) + " is not a multiple of the physics step; allowed: >= " + dtText +
-             " and a multiple of it");
-  if (!isMultiple(cfg.sensors.sampling_period_s, dt))
-    R.fail(at("sensors.sampling_period_s"), "sensors.sampling_period_s",
-           "value " + fmtNum(cfg.sensors.sampling_period_s) + " is not a multiple of the physics step; allowed: >= " +
-             dtText + " and a multiple of it");
-  if (cfg.sensors.latency_s != 0.0 && !isMultiple(cfg.sensors.latency_s, dt))
-    R.fail(at("sensors.latency_s"), "sensors.latency_s",
-           "value " + fmtNum(cfg.sensors.latency_s) + " is not a multiple of the physics step; allowed: 0 or a multiple of " +
-             dtText);
-  if (cfg.control.duration_s < cfg.control.period_s)
-    R.fail(at("control.duration_s"), "control.duration_s",
-           "value " + fmtNum(cfg.control.duration_s) + " is shorter than one control period; allowed: >= " +
-             fmtNum(cfg.control.period_s) + " (control.period_s)");
-  if (cfg.sensors.latency_s >= cfg.control.duration_s)
-    R.fail(at("sensors.latency_s"), "sensors.latency_s",
-           "value " + fmtNum(cfg.sensors.latency_s) + " is out of range; allowed: < " + fmtNum(cfg.control.duration_s) +
-             " (control.duration_s)");
-  if (cfg.stop.convergence_hold_s > cfg.control.duration_s)
-    R.fail(at("stop.convergence_hold_s"), "stop.convergence_hold_s",
-           "value " + fmtNum(cfg.stop.convergence_hold_s) + " is out of range; allowed: <= " +
-             fmtNum(cfg.control.duration_s) + " (control.duration_s)");
-  if (cfg.desired_distance_m >= cfg.sensors.max_range_m)
-    R.fail(at("desired.distance_m"), "desired.distance_m",
-           "value " + fmtNum(cfg.desired_distance_m) + " is out of range; allowed: < " + fmtNum(cfg.sensors.max_range_m) +
-             " (sensors.max_range_m)");
+// ------------------------------------------------------------------------------------------
+// The schema of config/paper.yaml, in the order keys are read (arrays before the cases that
+// name them, sensors before the C that depends on their count).
+// ------------------------------------------------------------------------------------------
 
+// ------------------------------------------------------------------------------------------
+// Cross-key rules, after every key has its own type and range.
+// ------------------------------------------------------------------------------------------
+void addRules(CaseSchema &s)
+{
+  using vpYamlSchema::nodeAt;
+  using Rule = vpYamlSchema::Rule<vpCaseConfig>;
+  s.rules.push_back(Rule{
+      "`control.period_s` and `sensors.sampling_period_s` are multiples of `robot.physics_dt_s`; `sensors.latency_s` is 0 "
+      "or a multiple of it",
+      [](const Reader &R, const YAML::Node &doc, vpCaseConfig &cfg) {
+        const double dt = cfg.robot.physics_dt_s;
+        const std::string dtText = fmtNum(dt) + " s (robot.physics_dt_s)";
+        if (!isMultiple(cfg.control.period_s, dt))
+          R.fail(nodeAt(doc, "control.period_s"), "control.period_s",
+                 "value " + fmtNum(cfg.control.period_s) + " is not a multiple of the physics step; allowed: >= " + dtText +
+                     " and a multiple of it");
+        if (!isMultiple(cfg.sensors.sampling_period_s, dt))
+          R.fail(nodeAt(doc, "sensors.sampling_period_s"), "sensors.sampling_period_s",
+                 "value " + fmtNum(cfg.sensors.sampling_period_s) +
+                     " is not a multiple of the physics step; allowed: >= " + dtText + " and a multiple of it");
+        if (cfg.sensors.latency_s != 0.0 && !isMultiple(cfg.sensors.latency_s, dt))
+          R.fail(nodeAt(doc, "sensors.latency_s"), "sensors.latency_s",
+                 "value " + fmtNum(cfg.sensors.latency_s) +
+                     " is not a multiple of the physics step; allowed: 0 or a multiple of " + dtText);
+      }});
+  s.rules.push_back(Rule{
+      "`control.duration_s` >= `control.period_s`; `sensors.latency_s` < `control.duration_s`; "
+      "`stop.convergence_hold_s` <= `control.duration_s`",
+      [](const Reader &R, const YAML::Node &doc, vpCaseConfig &cfg) {
+        if (cfg.control.duration_s < cfg.control.period_s)
+          R.fail(nodeAt(doc, "control.duration_s"), "control.duration_s",
+                 "value " + fmtNum(cfg.control.duration_s) + " is shorter than one control period; allowed: >= " +
+                     fmtNum(cfg.control.period_s) + " (control.period_s)");
+        if (cfg.sensors.latency_s >= cfg.control.duration_s)
+          R.fail(nodeAt(doc, "sensors.latency_s"), "sensors.latency_s",
+                 "value " + fmtNum(cfg.sensors.latency_s) + " is out of range; allowed: < " +
+                     fmtNum(cfg.control.duration_s) + " (control.duration_s)");
+        if (cfg.stop.convergence_hold_s > cfg.control.duration_s)
+          R.fail(nodeAt(doc, "stop.convergence_hold_s"), "stop.convergence_hold_s",
+                 "value " + fmtNum(cfg.stop.convergence_hold_s) + " is out of range; allowed: <= " +
+                     fmtNum(cfg.control.duration_s) + " (control.duration_s)");
+      }});
+  s.rules.push_back(Rule{"`desired.distance_m` < `sensors.max_range_m`",
+                         [](const Reader &R, const YAML::Node &doc, vpCaseConfig &cfg) {
+                           if (cfg.desired_distance_m >= cfg.sensors.max_range_m)
+                             R.fail(nodeAt(doc, "desired.distance_m"), "desired.distance_m",
+                                    "value " + fmtNum(cfg.desired_distance_m) + " is out of range; allowed: < " +
+                                        fmtNum(cfg.sensors.max_range_m) + " (sensors.max_range_m)");
+                         }});
   // At the desired pose (plane y_E = -D, n_T = (0, 1, 0) in F_E) every true sensor must face the
   // plane (n_T . n_S < 0, i.e. sin alpha < 0, eq. (8): beta_i = -1 / (n_T . n_S) finite) and read
   // delta*_i = (D + r_i sin alpha_i) / (-sin alpha_i) in (0, max_range).
-  const double D = cfg.desired_distance_m;
-  for (const auto &a : cfg.arrays) {
-    for (std::size_t i = 0; i < a.sensors.size(); ++i) {
-      const auto &s = a.sensors[i];
-      const std::string p = "arrays." + a.name + ".sensors[" + std::to_string(i) + "].alpha_deg";
-      const double sa = std::sin(s.alpha);
-      if (!(sa < -1e-3))
-        R.fail(at("arrays." + a.name), p,
-               "value " + fmtNum(s.alpha * 180.0 / kPi) +
-                 ": the sensor does not face the plane at the desired pose (sin alpha = " + fmtNum(sa) +
-                 "); allowed: 180 < alpha_deg < 360 (mod 360)");
-      const double delta = (D + s.r * sa) / (-sa);
-      if (!(delta > 0.0) || !(delta < cfg.sensors.max_range_m))
-        R.fail(at("arrays." + a.name), p,
-               "value " + fmtNum(s.alpha * 180.0 / kPi) + ": desired reading " + fmtNum(delta) +
-                 " m; allowed: a desired reading in (0, " + fmtNum(cfg.sensors.max_range_m) + ") m (sensors.max_range_m)");
-    }
-  }
+  s.rules.push_back(Rule{
+      "every true sensor faces the plane at the desired pose (180 < alpha_deg < 360 mod 360) with a desired reading in "
+      "(0, `sensors.max_range_m`)",
+      [](const Reader &R, const YAML::Node &doc, vpCaseConfig &cfg) {
+        const double D = cfg.desired_distance_m;
+        for (const auto &a : cfg.arrays) {
+          for (std::size_t i = 0; i < a.sensors.size(); ++i) {
+            const auto &sn = a.sensors[i];
+            const std::string p = "arrays." + a.name + ".sensors[" + std::to_string(i) + "].alpha_deg";
+            const double sa = std::sin(sn.alpha);
+            if (!(sa < -1e-3))
+              R.fail(nodeAt(doc, "arrays." + a.name), p,
+                     "value " + fmtNum(sn.alpha * 180.0 / kPi) +
+                         ": the sensor does not face the plane at the desired pose (sin alpha = " + fmtNum(sa) +
+                         "); allowed: 180 < alpha_deg < 360 (mod 360)");
+            const double delta = (D + sn.r * sa) / (-sa);
+            if (!(delta > 0.0) || !(delta < cfg.sensors.max_range_m))
+              R.fail(nodeAt(doc, "arrays." + a.name), p,
+                     "value " + fmtNum(sn.alpha * 180.0 / kPi) + ": desired reading " + fmtNum(delta) +
+                         " m; allowed: a desired reading in (0, " + fmtNum(cfg.sensors.max_range_m) +
+                         ") m (sensors.max_range_m)");
+          }
+        }
+      }});
   // Every estimated sensor must face the estimated plane at the desired pose: n^_T . n^_S < 0 with
   // n^_T = R_z(theta) (0, 1, 0), i.e. sin(alpha^ - theta) < 0; else beta^_i (eq. (8)) is infinite
   // or of the wrong sign.
-  std::set<int> ids;
-  std::set<std::string> names;
-  for (std::size_t k = 0; k < cfg.cases.size(); ++k) {
-    const auto &c = cfg.cases[k];
-    const std::string cp = "cases[" + std::to_string(k) + "]";
-    if (!ids.insert(c.id).second)
-      R.fail(at("cases"), cp + ".id", "value " + std::to_string(c.id) + " is repeated; allowed: a unique id per case");
-    if (!names.insert(c.name).second)
-      R.fail(at("cases"), cp + ".name", "value '" + c.name + "' is repeated; allowed: a unique name per case");
-    for (const auto &a : cfg.arrays) {
-      const auto est = c.estimatedExtrinsics(a);
-      for (std::size_t i = 0; i < est.size(); ++i) {
-        const double v = std::sin(est[i].alpha - c.normal_error_deg * kPi / 180.0);
-        if (!(v < -1e-3))
-          R.fail(at("cases"), cp + ".model_errors." + a.name + ".alpha_offset_deg[" + std::to_string(i) + "]",
-                 "estimated alpha " + fmtNum(est[i].alpha * 180.0 / kPi) + " deg with normal_error_deg " +
-                   fmtNum(c.normal_error_deg) +
-                   ": the estimated sensor does not face the estimated plane at the desired pose; allowed: "
-                   "180 < alpha^ - theta < 360 (mod 360)");
-      }
-    }
-  }
+  s.rules.push_back(Rule{
+      "case ids and names are unique; every estimated sensor faces the estimated plane at the desired pose "
+      "(180 < alpha^ - theta < 360 mod 360)",
+      [](const Reader &R, const YAML::Node &doc, vpCaseConfig &cfg) {
+        std::set<int> ids;
+        std::set<std::string> names;
+        for (std::size_t k = 0; k < cfg.cases.size(); ++k) {
+          const auto &c = cfg.cases[k];
+          const std::string cp = "cases[" + std::to_string(k) + "]";
+          if (!ids.insert(c.id).second)
+            R.fail(nodeAt(doc, "cases"), cp + ".id",
+                   "value " + std::to_string(c.id) + " is repeated; allowed: a unique id per case");
+          if (!names.insert(c.name).second)
+            R.fail(nodeAt(doc, "cases"), cp + ".name", "value '" + c.name + "' is repeated; allowed: a unique name per case");
+          for (const auto &a : cfg.arrays) {
+            const auto est = c.estimatedExtrinsics(a);
+            for (std::size_t i = 0; i < est.size(); ++i) {
+              const double v = std::sin(est[i].alpha - c.normal_error_deg * kPi / 180.0);
+              if (!(v < -1e-3))
+                R.fail(nodeAt(doc, "cases"),
+                       cp + ".model_errors." + a.name + ".alpha_offset_deg[" + std::to_string(i) + "]",
+                       "estimated alpha " + fmtNum(est[i].alpha * 180.0 / kPi) + " deg with normal_error_deg " +
+                           fmtNum(c.normal_error_deg) +
+                           ": the estimated sensor does not face the estimated plane at the desired pose; allowed: "
+                           "180 < alpha^ - theta < 360 (mod 360)");
+            }
+          }
+        }
+      }});
 }
 
-vpCaseConfig buildConfig(const std::string &text, const std::string &name,
-                         const std::vector<std::pair<std::string, std::string>> &overrides);
+CaseSchema makeSchema()
+{
+  CaseSchema s;
+  s.fileDoc = "config/paper.yaml";
+  {
+    E e = E::make("arrays", Kind::names);
+    e.lo = 1;
+    e.hi = 16;
+    e.doc = "the proximity arrays, by name (Table I: minimal, redundant)";
+    s.add(e);
+  }
+  {
+    E e = E::make("arrays.<name>", Kind::map);
+    e.doc = "one array";
+    e.set = [](vpCaseConfig &c, const Value &, const Where &w) {
+      const std::string allowed = "an array name of 1 to 64 characters among a-z 0-9 _ -";
+      YAML::Node key(w.wild.back());
+      readString(w.R, key, w.path, allowed, 64, true);
+      vpCaseArrayConfig a;
+      a.name = w.wild.back();
+      c.arrays.push_back(a);
+    };
+    s.add(e);
+  }
+  {
+    E e = E::make("arrays.<name>.sensors", Kind::list);
+    e.lo = 3;
+    e.hi = kMaxSensors;
+    e.doc = "sensors {r, d, alpha_deg, ring}; sensor i of the paper = entry i";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) { arrayOf(c, w).sensors.resize(v.size); };
+    s.add(e);
+  }
+  s.add(number("arrays.<name>.sensors[].r", closed(0.0, 1.0), "m", "ring radius",
+               [](vpCaseConfig &c, const Where &w) -> double & { return sensorOf(c, w).r; }));
+  s.add(number("arrays.<name>.sensors[].d", closed(-1.0, 1.0), "m", "ring height along z_E",
+               [](vpCaseConfig &c, const Where &w) -> double & { return sensorOf(c, w).d; }));
+  s.add(number("arrays.<name>.sensors[].alpha_deg", closed(-360.0, 360.0), "deg",
+               "sensor angle about z_E from x_E; axis n_S = (cos a, sin a, 0)",
+               [](vpCaseConfig &c, const Where &w) -> double & { return sensorOf(c, w).alpha; }))
+      .setter([](vpCaseConfig &c, const Value &v, const Where &w) { sensorOf(c, w).alpha = v.x * kPi / 180.0; });
+  s.add(integer("arrays.<name>.sensors[].ring", 1, static_cast<long long>(kMaxSensors),
+                "ring index, for per-ring alpha offsets",
+                [](vpCaseConfig &c, const Where &w, long long v) { sensorOf(c, w).ring = static_cast<int>(v); }))
+      .optional("1");
+  {
+    E e = E::make("arrays.<name>.C", Kind::custom);
+    e.required = false;
+    e.allowedDoc = "3 rows of N numbers in [-1e6, 1e6], rank 3 (SVD); optional for N = 3 (then I3)";
+    e.doc = "combination matrix: e = C (delta - delta*), eq. (9)";
+    e.set = readC;
+    s.add(e);
+  }
+  {
+    E e = E::make("cases", Kind::list);
+    e.lo = 1;
+    e.hi = 64;
+    e.doc = "cases";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &) { c.cases.resize(v.size); };
+    s.add(e);
+  }
+  s.add(integer("cases[].id", 1, 1000, "case id, unique (the paper: 1..4); selects the case (--case)",
+                [](vpCaseConfig &c, const Where &w, long long v) { caseOf(c, w).id = static_cast<int>(v); }));
+  {
+    E e = E::make("cases[].name", Kind::name);
+    e.doc = "short name, unique, used in output names";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) { caseOf(c, w).name = v.s; };
+    s.add(e);
+  }
+  {
+    E e = E::make("cases[].description", Kind::text);
+    e.maxLen = 500;
+    e.required = false;
+    e.doc = "one sentence";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) { caseOf(c, w).description = v.s; };
+    s.add(e);
+  }
+  s.add(number("cases[].normal_error_deg", open(-90.0, 90.0), "deg",
+               "theta: the error on n^_T, a rotation R_z(theta) about z_E (Section IV-B)",
+               [](vpCaseConfig &c, const Where &w) -> double & { return caseOf(c, w).normal_error_deg; }))
+      .optional("0");
+  {
+    E e = E::make("cases[].normal_estimate", Kind::choice);
+    e.values = vpNormalEstimateNames();
+    e.doc = "where n^_T comes from (README, the four readings of theta)";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) { caseOf(c, w).normal_estimate = *parseNormalEstimate(v.s); };
+    e.optional("rotated_true");
+    s.add(e);
+  }
+  {
+    E e = E::make("cases[].model_errors", Kind::names);
+    e.lo = 0;
+    e.hi = 16;
+    e.required = false;
+    e.doc = "the estimated model's errors, per array name; an array not listed has an exact model";
+    s.add(e);
+  }
+  {
+    E e = E::make("cases[].model_errors.<array>", Kind::map);
+    e.doc = "errors of one array's estimated model";
+    e.set = [](vpCaseConfig &c, const Value &, const Where &w) {
+      const std::string &name = w.wild.at(1);
+      std::vector<std::string> names;
+      for (const auto &a : c.arrays)
+        names.push_back(a.name);
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        const std::string parent = w.path.substr(0, w.path.rfind('.'));
+        throw vpYamlSchema::Error(w.R.location(w.node, w.path) + ": unknown key '" + printable(w.path) +
+                                  "' (no such array); did you mean '" + joinPath(parent, closest(name, names)) +
+                                  "'? (allowed here: the arrays " + joinList(names) + ")");
+      }
+      vpCaseModelError me;
+      me.alpha_offset_deg.assign(modelErrorArray(c, w).sensors.size(), 0.0);
+      caseOf(c, w).model_errors.emplace_back(name, me);
+    };
+    s.add(e);
+  }
+  {
+    E e = E::make("cases[].model_errors.<array>.alpha_offset_deg", Kind::custom);
+    e.required = false;
+    e.unit = "deg";
+    e.allowedDoc = "N offsets (one per sensor) in [-180, 180]";
+    e.doc = "alpha^_i = alpha_i + offset_i (default 0)";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) { readOffsets(c, v, w, false); };
+    s.add(e);
+  }
+  {
+    E e = E::make("cases[].model_errors.<array>.ring_alpha_offset_deg", Kind::custom);
+    e.required = false;
+    e.unit = "deg";
+    e.allowedDoc = "one offset per ring in [-180, 180]; not with alpha_offset_deg";
+    e.doc = "the same offset for every sensor of a ring";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) { readOffsets(c, v, w, true); };
+    s.add(e);
+  }
+  s.add(number("cases[].model_errors.<array>.r_scale", openClosed(0.0, 10.0), "-", "r^_i = r_scale r_i",
+               [](vpCaseConfig &c, const Where &w) -> double & { return modelErrorOf(c, w).r_scale; }))
+      .optional("1");
+  s.add(number("cases[].model_errors.<array>.d_scale", openClosed(0.0, 10.0), "-", "d^_i = d_scale d_i",
+               [](vpCaseConfig &c, const Where &w) -> double & { return modelErrorOf(c, w).d_scale; }))
+      .optional("1");
+
+  s.add(mapOf("control", "the control law"));
+  s.add(number("control.lambda", openClosed(0.0, 1000.0), "1/s",
+               "gain (Section IV: 0.8); at most 1000: lambda T stays <= 1 for T = 1 ms, and the twist "
+               "-lambda L^+ e and its norm stay finite",
+               VP_FIELD(control.lambda)));
+  {
+    E e = E::make("control.laws", Kind::custom);
+    e.values = {"classical", "new"};
+    e.allowedDoc = "1 or 2 of classical, new, no repeats";
+    e.doc = "laws run for every case and array: classical v = -lambda L^+ e, new v = -lambda L^- e";
+    e.set = readLaws;
+    e.optional("[classical, new]");
+    s.add(e);
+  }
+  s.add(number("control.period_s", openClosed(0.0, 0.1), "s", "control period (100 Hz)", VP_FIELD(control.period_s)))
+      .allowing("a multiple of robot.physics_dt_s");
+  s.add(number("control.duration_s", openClosed(0.0, 3600.0), "s", "length of one run", VP_FIELD(control.duration_s)))
+      .allowing(">= control.period_s");
+  {
+    E e = E::make("control.interaction", Kind::choice);
+    e.values = {"current", "desired"};
+    e.doc = "where L_e is evaluated (as vpServo's CURRENT / DESIRED)";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &) {
+      c.control.interaction = v.s == "current" ? vpCaseInteraction::current : vpCaseInteraction::desired;
+    };
+    e.optional("current");
+    s.add(e);
+  }
+
+  s.add(mapOf("sensors", "the simulated readings"));
+  s.add(number("sensors.noise_amplitude_m", closed(0.0, 0.1), "m", "uniform noise in [-a, a] on each measured reading",
+               VP_FIELD(sensors.noise_amplitude_m)));
+  s.add(number("sensors.max_range_m", openClosed(0.0, 10.0), "m", "readings beyond are lost",
+               VP_FIELD(sensors.max_range_m)))
+      .allowing("> desired.distance_m and every desired reading");
+  s.add(number("sensors.sampling_period_s", openClosed(0.0, 1.0), "s", "a new reading every sampling period",
+               VP_FIELD(sensors.sampling_period_s)))
+      .allowing("a multiple of robot.physics_dt_s");
+  s.add(number("sensors.latency_s", closed(0.0, 1.0), "s", "delay between a measurement and its use (the paper: none)",
+               VP_FIELD(sensors.latency_s)))
+      .optional("0")
+      .allowing("0 or a multiple of robot.physics_dt_s, < control.duration_s");
+  s.add(integer("sensors.seed", 0, 4294967295LL, "seed of the noise generator (std::mt19937): same seed, same CSV bytes",
+                [](vpCaseConfig &c, const Where &, long long v) { c.sensors.seed = static_cast<std::uint32_t>(v); }));
+
+  s.add(mapOf("desired", "the desired pose"));
+  s.add(number("desired.distance_m", openClosed(0.0, 10.0), "m",
+               "F_E parallel to the plane at this distance along y_E", VP_FIELD(desired_distance_m)))
+      .allowing("< sensors.max_range_m");
+  s.add(mapOf("initial", "the initial pose, relative to the desired one"));
+  s.add(number("initial.distance_m", openClosed(0.0, 10.0), "m",
+               "the desired pose moved back to this distance from the plane (readings near 50 cm) ...",
+               VP_FIELD(initial.distance_m)));
+  s.add(number("initial.rx_deg", open(-90.0, 90.0), "deg", "... turned about x_E ...", VP_FIELD(initial.rx_deg)));
+  s.add(number("initial.rz_deg", open(-90.0, 90.0), "deg",
+               "... and about z_E; reached by inverse kinematics from robot.q0_rad", VP_FIELD(initial.rz_deg)));
+
+  s.add(mapOf("scene", "the planar target"));
+  s.add(mapOf("scene.target", "the target board"));
+  s.add(numbers("scene.target.position_m", 3, closed(-3.0, 3.0), "m", "centre of the board's face in the base frame",
+                [](vpCaseConfig &c, const Where &) { return c.scene.position_m; }));
+  s.add(numbers("scene.target.size_m", 2, openClosed(0.0, 5.0), "m", "board width and height",
+                [](vpCaseConfig &c, const Where &) { return c.scene.size_m; }));
+  s.add(number("scene.target.tilt_deg", open(-90.0, 90.0), "deg",
+               "tilt from the horizontal about the base's lateral axis, face toward the robot: normal (-sin t, 0, cos t)",
+               VP_FIELD(scene.tilt_deg)));
+
+  s.add(mapOf("robot", "the Franka Emika Panda"));
+  {
+    E e = E::make("robot.model_file", Kind::text);
+    e.maxLen = 4096;
+    e.allowedDoc = "relative to the repository root (or the installed data's root): no leading /, no ..";
+    e.doc = "robot data file (kinematics, limits, dynamics, capsules)";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) {
+      const std::string &f = v.s;
+      bool up = false;
+      std::stringstream ss(f);
+      std::string seg;
+      while (std::getline(ss, seg, '/'))
+        up = up || seg == "..";
+      if (f[0] == '/' || up)
+        w.fail("value '" + printable(f) + "' is outside the repository; allowed: a path relative to the repository "
+               "root, without a leading / or a .. segment (e.g. data/panda.yaml)");
+      c.robot.model_file = f;
+    };
+    s.add(e);
+  }
+  {
+    E e = E::make("robot.q0_rad", Kind::numbers);
+    e.lo = e.hi = 7;
+    for (std::size_t i = 0; i < 7; ++i)
+      e.elementRanges.push_back(closed(kPandaQMin[i], kPandaQMax[i]));
+    e.elementNote = "Panda joint";
+    e.unit = "rad";
+    e.doc = "seed of the inverse kinematics of the initial pose, within the Panda's joint limits";
+    e.set = readQ0;
+    s.add(e);
+  }
+  s.add(mapOf("robot.mount", "the array on the flange"));
+  s.add(numbers("robot.mount.translation_m", 3, closed(-0.5, 0.5), "m", "origin of F_E in the flange frame",
+                [](vpCaseConfig &c, const Where &) { return c.robot.mount_translation_m; }));
+  s.add(numbers("robot.mount.rxyz_deg", 3, closed(-360.0, 360.0), "deg", "rotation flange -> F_E, R = Rx Ry Rz",
+                [](vpCaseConfig &c, const Where &) { return c.robot.mount_rxyz_deg; }));
+  s.add(number("robot.physics_dt_s", openClosed(0.0, 0.01), "s", "physics step (1 kHz)", VP_FIELD(robot.physics_dt_s)));
+  s.add(integer("robot.solver_iterations", 1, 1000,
+                "iterations of the PGS solver Bullet falls back to when the direct MLCP solver fails on a step",
+                [](vpCaseConfig &c, const Where &, long long v) { c.robot.solver_iterations = static_cast<int>(v); }));
+
+  s.add(mapOf("stop", "how a run is classified (on the noise-free task error)"));
+  s.add(number("stop.convergence_threshold_m", openClosed(0.0, 1.0), "m", "converged when every |e_true_i| is below ...",
+               VP_FIELD(stop.convergence_threshold_m)));
+  s.add(number("stop.convergence_hold_s", gt(0.0), "s", "... during the last hold seconds of the run",
+               VP_FIELD(stop.convergence_hold_s)))
+      .allowing("<= control.duration_s");
+  s.add(number("stop.divergence_factor", open(1.0, 1e6), "-", "diverged when ||e_true|| > factor ||e_true(0)||",
+               VP_FIELD(stop.divergence_factor)));
+  {
+    E e = E::make("stop.end_on_convergence", Kind::boolean);
+    e.doc = "end a run as soon as it has converged (else run control.duration_s)";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &) { c.stop.end_on_convergence = v.b; };
+    e.optional("false");
+    s.add(e);
+  }
+  s.add(mapOf("output", "where results go"));
+  {
+    E e = E::make("output.dir", Kind::text);
+    e.maxLen = 4096;
+    e.doc = "folder of the CSV files and plots, relative to the working directory (-o overrides it)";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &) { c.output_dir = v.s; };
+    s.add(e);
+  }
+  addRules(s);
+  return s;
+}
 
 }  // namespace
 
@@ -565,105 +761,49 @@ std::string applyToDoc(YAML::Node &doc, const std::string &key, const std::strin
   return canon;
 }
 
+const CaseSchema &caseSchema()
+{
+  static const CaseSchema s = makeSchema();
+  return s;
+}
+
 vpCaseConfig buildConfig(const std::string &text, const std::string &name,
                          const std::vector<std::pair<std::string, std::string>> &overrides)
 {
-  YAML::Node doc = parseYaml(text, name);
-  std::vector<std::pair<std::string, std::string>> canonical;
   try {
-    for (const auto &kv : overrides) {
-      if (!doc.IsMap())
-        break;  // reported below as a document error
-      canonical.emplace_back(applyToDoc(doc, kv.first, kv.second, name), kv.second);
-    }
-  } catch (const YAML::Exception &e) {
-    throw vpConfigError(name + ": override failed: " + e.msg);
-  }
-  const Reader R(name, canonical);
-  vpCaseConfig cfg;
-  cfg.source_name = name;
-  cfg.source_text = text;
-  cfg.overrides = overrides;
-  try {
-    if (!doc.IsDefined() || doc.IsNull())
-      R.failFile("the file is empty; allowed: a map with keys arrays, cases, control, sensors, desired, initial, scene, "
-                 "robot, stop, output");
-    MapView root(R, doc, "",
-                 {"arrays", "cases", "control", "sensors", "desired", "initial", "scene", "robot", "stop", "output"});
-    {
-      MapView am(R, root.req("arrays", "a map of named arrays"), "arrays", {});
-      const auto entries = am.entries();
-      if (entries.empty())
-        R.fail(am.node(), "arrays", "has no array; allowed: 1 to 16 named arrays");
-      if (entries.size() > 16)
-        R.fail(am.node(), "arrays", "has " + std::to_string(entries.size()) + " arrays; allowed: 1 to 16");
-      for (const auto &kv : entries) {
-        const std::string nameAllowed = "an array name of 1 to 64 characters among a-z 0-9 _ -";
-        readString(R, am.keyNode(kv.first), am.child(kv.first), nameAllowed, 64, true);
-        cfg.arrays.push_back(readArray(R, kv.first, kv.second, am.child(kv.first)));
+    YAML::Node doc = parseYaml(text, name);
+    // Every override is applied to the document first; the whole is then validated once, so the
+    // order of the --set options does not matter (the last one wins for the same key).
+    std::vector<std::pair<std::string, std::string>> canonical;
+    try {
+      for (const auto &kv : overrides) {
+        if (!doc.IsMap())
+          break;  // reported below as a document error
+        canonical.emplace_back(applyToDoc(doc, kv.first, kv.second, name), kv.second);
       }
+    } catch (const YAML::Exception &e) {
+      throw vpConfigError(name + ": override failed: " + e.msg);
     }
-    {
-      const auto items = readList(R, root.req("cases", "a list of 1 to 64 cases"), "cases", 1, 64, "cases");
-      for (std::size_t i = 0; i < items.size(); ++i)
-        cfg.cases.push_back(readCase(R, items[i], indexPath("cases", i), cfg.arrays));
+    const Reader R(name, canonical);
+    vpCaseConfig cfg;
+    cfg.source_name = name;
+    cfg.source_text = text;
+    cfg.overrides = overrides;
+    try {
+      caseSchema().load(R, doc, cfg);
+    } catch (const YAML::Exception &e) {
+      // yaml-cpp's own errors (BadConversion, InvalidNode...) should not reach here; keep the context.
+      throw vpConfigError(name + ": YAML error: " + e.msg);
     }
-    readControl(R, root, cfg);
-    readSensors(R, root, cfg);
-    {
-      MapView m(R, root.req("desired", "a map {distance_m}"), "desired", {"distance_m"});
-      cfg.desired_distance_m = readNumber(R, m.req("distance_m", gt(0).text()), "desired.distance_m", openClosed(0.0, 10.0));
-    }
-    {
-      MapView m(R, root.req("initial", "a map {distance_m, rx_deg, rz_deg}"), "initial",
-                {"distance_m", "rx_deg", "rz_deg"});
-      cfg.initial.distance_m =
-          readNumber(R, m.req("distance_m", gt(0).text()), "initial.distance_m", openClosed(0.0, 10.0));
-      cfg.initial.rx_deg = readNumber(R, m.req("rx_deg", open(-90.0, 90.0).text()), "initial.rx_deg", open(-90.0, 90.0));
-      cfg.initial.rz_deg = readNumber(R, m.req("rz_deg", open(-90.0, 90.0).text()), "initial.rz_deg", open(-90.0, 90.0));
-    }
-    readScene(R, root, cfg);
-    readRobot(R, root, cfg);
-    readStop(R, root, cfg);
-    {
-      MapView m(R, root.req("output", "a map {dir}"), "output", {"dir"});
-      cfg.output_dir = readString(R, m.req("dir", "a folder"), "output.dir", "a folder path of 1 to 4096 characters", 4096, false);
-    }
-    crossCheck(R, doc, cfg);
-  } catch (const YAML::Exception &e) {
-    // yaml-cpp's own errors (BadConversion, InvalidNode...) should not reach here; keep the context.
-    throw vpConfigError(name + ": YAML error: " + e.msg);
+    return cfg;
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
   }
-  return cfg;
-}
-}  // namespace
-
-vpCaseConfig loadCaseConfigFromString(const std::string &text, const std::string &name)
-{
-  return buildConfig(text, name, {});
 }
 
-vpCaseConfig loadCaseConfig(const std::string &path)
+// "key=value": the first '=' outside brackets ("cases[id=4].x=1") separates key and value.
+std::pair<std::string, std::string> splitAssignment(const std::string &source, const std::string &assignment)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw vpConfigError(path + ": cannot open the file; allowed: a readable YAML file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return loadCaseConfigFromString(ss.str(), path);
-}
-
-void applyOverride(vpCaseConfig &cfg, const std::string &key, const std::string &value)
-{
-  auto ov = cfg.overrides;
-  ov.emplace_back(key, value);
-  cfg = buildConfig(cfg.source_text, cfg.source_name, ov);
-}
-
-void applyOverride(vpCaseConfig &cfg, const std::string &assignment)
-{
-  const std::size_t eq = assignment.find('=');
-  // "cases[id=4].x=1": the first '=' outside brackets separates key and value
   std::size_t sep = std::string::npos;
   int depth = 0;
   for (std::size_t i = 0; i < assignment.size(); ++i) {
@@ -676,8 +816,57 @@ void applyOverride(vpCaseConfig &cfg, const std::string &assignment)
       break;
     }
   }
-  if (eq == std::string::npos || sep == std::string::npos || sep == 0)
-    throw vpConfigError(cfg.source_name + " (--set " + printable(assignment) +
-                        "): expected key=value; allowed: e.g. control.lambda=0.5");
-  applyOverride(cfg, assignment.substr(0, sep), assignment.substr(sep + 1));
+  if (sep == std::string::npos || sep == 0)
+    throw vpConfigError(source + " (--set " + printable(assignment) + "): expected key=value; allowed: e.g. control.lambda=0.5");
+  return {assignment.substr(0, sep), assignment.substr(sep + 1)};
+}
+}  // namespace
+
+vpCaseConfig loadCaseConfigFromString(const std::string &text, const std::string &name)
+{
+  return buildConfig(text, name, {});
+}
+
+vpCaseConfig loadCaseConfig(const std::string &path)
+{
+  std::string text;
+  try {
+    text = readTextFile(path);
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
+  }
+  return loadCaseConfigFromString(text, path);
+}
+
+void applyOverride(vpCaseConfig &cfg, const std::string &key, const std::string &value)
+{
+  auto ov = cfg.overrides;
+  ov.emplace_back(key, value);
+  cfg = buildConfig(cfg.source_text, cfg.source_name, ov);
+}
+
+void applyOverride(vpCaseConfig &cfg, const std::string &assignment)
+{
+  const auto kv = splitAssignment(cfg.source_name, assignment);
+  applyOverride(cfg, kv.first, kv.second);
+}
+
+void applyOverrides(vpCaseConfig &cfg, const std::vector<std::string> &assignments)
+{
+  auto ov = cfg.overrides;
+  for (const std::string &a : assignments)
+    ov.push_back(splitAssignment(cfg.source_name, a));
+  if (ov.size() == cfg.overrides.size())
+    return;
+  cfg = buildConfig(cfg.source_text, cfg.source_name, ov);
+}
+
+std::string vpCaseConfigSchemaMarkdown() { return caseSchema().markdown(); }
+
+std::vector<std::string> vpCaseConfigFuzzWords() { return caseSchema().words(); }
+
+std::pair<long long, long long> vpCaseConfigIntegerRange(const std::string &path)
+{
+  const auto &e = vpYamlSchema::entryOf(caseSchema(), path);
+  return {e.lo, e.hi};
 }

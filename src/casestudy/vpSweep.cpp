@@ -207,7 +207,9 @@ vpSweepAxis readAxis(const Reader &R, const YAML::Node &n, const std::string &pa
 }
 }  // namespace
 
-vpSweepSpec loadSweepFromString(const std::string &text, const std::string &name, const vpCaseConfig &cfg)
+namespace
+{
+vpSweepSpec loadSweepImpl(const std::string &text, const std::string &name, const vpCaseConfig &cfg)
 {
   const YAML::Node doc = parseYaml(text, name);
   const Reader R(name, {});
@@ -305,9 +307,27 @@ vpSweepSpec loadSweepFromString(const std::string &text, const std::string &name
   return s;
 }
 
+}  // namespace
+
+// The shared readers throw vpYamlSchema::Error: a vpConfigError here.
+vpSweepSpec loadSweepFromString(const std::string &text, const std::string &name, const vpCaseConfig &cfg)
+{
+  try {
+    return loadSweepImpl(text, name, cfg);
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
+  }
+}
+
 vpSweepSpec loadSweep(const std::string &path, const vpCaseConfig &cfg)
 {
-  return loadSweepFromString(readTextFile(path), path, cfg);
+  std::string text;
+  try {
+    text = readTextFile(path);
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
+  }
+  return loadSweepFromString(text, path, cfg);
 }
 
 std::uint32_t vpSweepPointSeed(std::uint64_t sweepSeed, std::size_t p)
@@ -603,7 +623,12 @@ struct vpSweepSession::Impl {
     js.exists = true;
     if (!fs::is_regular_file(st))
       throw vpConfigError(journalPath.string() + ": not a regular file; allowed: a journal written by vpprox_sweep");
-    const std::string text = readTextFile(journalPath.string(), std::size_t(1) << 34);
+    std::string text;
+    try {
+      text = readTextFile(journalPath.string(), std::size_t(1) << 34);
+    } catch (const vpYamlSchema::Error &e) {
+      throw vpConfigError(e.what());
+    }
     js.size = text.size();
     std::size_t complete = text.rfind('\n');
     complete = complete == std::string::npos ? 0 : complete + 1;  // bytes of complete lines

@@ -14,6 +14,7 @@
 
 #include <visp3/core/vpThetaUVector.h>
 
+#include "vpPandaModelSchema.h"
 #include "vpSimDetail.h"
 
 namespace
@@ -32,58 +33,6 @@ void requirePositive(double v, const std::string &key)
   requireFinite(v, key);
   if (!(v > 0.0))
     throw vpSimException(vpSimException::badParameter, "Panda model: " + key + " = " + num(v) + " must be > 0");
-}
-
-// ---- YAML helpers: every error names the file and the key path ----
-struct YamlCtx {
-  std::string file;
-  [[noreturn]] void fail(const std::string &key, const std::string &what) const
-  {
-    throw vpSimException(vpSimException::badModelFile, "Panda model file '" + file + "', key '" + key + "': " + what);
-  }
-  YAML::Node child(const YAML::Node &n, const std::string &name, const std::string &key) const
-  {
-    if (!n.IsMap())
-      fail(key, "expected a map");
-    YAML::Node c = n[name];
-    if (!c)
-      fail(key + "." + name, "missing");
-    return c;
-  }
-  double scalar(const YAML::Node &n, const std::string &key) const
-  {
-    if (!n.IsScalar())
-      fail(key, "expected a number");
-    try {
-      return n.as<double>();
-    } catch (const YAML::Exception &) {
-      fail(key, "'" + n.Scalar() + "' is not a number");
-    }
-  }
-  double number(const YAML::Node &parent, const std::string &name, const std::string &key) const
-  {
-    return scalar(child(parent, name, key), key + "." + name);
-  }
-  template <std::size_t N> std::array<double, N> vec(const YAML::Node &parent, const std::string &name, const std::string &key) const
-  {
-    const YAML::Node c = child(parent, name, key);
-    const std::string k = key + "." + name;
-    if (!c.IsSequence() || c.size() != N)
-      fail(k, "expected a list of " + std::to_string(N) + " numbers");
-    std::array<double, N> out{};
-    for (std::size_t i = 0; i < N; ++i)
-      out[i] = scalar(c[i], k + "[" + std::to_string(i) + "]");
-    return out;
-  }
-};
-
-vpPandaDH parseDH(const YamlCtx &y, const YAML::Node &n, const std::string &key)
-{
-  vpPandaDH dh;
-  dh.a = y.number(n, "a", key);
-  dh.d = y.number(n, "d", key);
-  dh.alpha = y.number(n, "alpha", key);
-  return dh;
 }
 
 void toVp(const Eigen::Matrix<double, 6, 7> &J, vpMatrix &out)
@@ -160,71 +109,18 @@ vpPandaModel::vpPandaModel(const vpPandaModelData &data) : m_data(data)
 
 vpPandaModel vpPandaModel::load(const std::string &yamlFile)
 {
-  YamlCtx y{yamlFile};
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yamlFile);
-  } catch (const YAML::BadFile &) {
-    throw vpSimException(vpSimException::badModelFile, "Panda model file '" + yamlFile + "' cannot be opened");
-  } catch (const YAML::Exception &e) {
-    throw vpSimException(vpSimException::badModelFile, "Panda model file '" + yamlFile + "': YAML syntax error: " + e.what());
-  }
+  // Read with a bound, parsed, then walked with the schema (vpPandaModelSchema.h): unknown and
+  // duplicate keys, quoted numbers, values out of range and missing keys are refused with the
+  // file, the line and the key.
   vpPandaModelData d;
-  const YAML::Node nameNode = root["name"];
-  d.name = (nameNode && nameNode.IsScalar()) ? nameNode.Scalar() : std::string("panda");
-
-  const YAML::Node dh = y.child(root, "dh", "");
-  if (!dh.IsSequence() || dh.size() != 7)
-    y.fail("dh", "expected a list of 7 {a, d, alpha} entries");
-  for (unsigned i = 0; i < 7; ++i)
-    d.dh[i] = parseDH(y, dh[i], "dh[" + std::to_string(i) + "]");
-  d.flange = parseDH(y, y.child(root, "flange", ""), "flange");
-
-  const YAML::Node lim = y.child(root, "limits", "");
-  d.qMin = y.vec<7>(lim, "q_min", "limits");
-  d.qMax = y.vec<7>(lim, "q_max", "limits");
-  d.qdotMax = y.vec<7>(lim, "qdot_max", "limits");
-  d.tauMax = y.vec<7>(lim, "tau_max", "limits");
-  d.qddotMax = y.vec<7>(lim, "qddot_max", "limits");
-  d.vMax = y.number(lim, "v_max", "limits");
-  d.wMax = y.number(lim, "w_max", "limits");
-
-  const YAML::Node links = y.child(root, "links", "");
-  if (!links.IsSequence() || links.size() != 7)
-    y.fail("links", "expected a list of 7 {mass, com, inertia} entries");
-  for (unsigned i = 0; i < 7; ++i) {
-    const std::string k = "links[" + std::to_string(i) + "]";
-    d.links[i].mass = y.number(links[i], "mass", k);
-    d.links[i].com = y.vec<3>(links[i], "com", k);
-    d.links[i].inertia = y.vec<6>(links[i], "inertia", k);
-  }
-
-  const YAML::Node caps = y.child(root, "capsules", "");
-  if (!caps.IsSequence())
-    y.fail("capsules", "expected a list");
-  for (std::size_t c = 0; c < caps.size(); ++c) {
-    const std::string k = "capsules[" + std::to_string(c) + "]";
-    vpPandaCapsule cap;
-    const double link = y.number(caps[c], "link", k);
-    if (link != std::floor(link) || link < 0 || link > 7)
-      y.fail(k + ".link", "'" + num(link) + "' must be an integer in [0, 7]");
-    cap.link = static_cast<int>(link);
-    const std::array<double, 3> center = y.vec<3>(caps[c], "center", k);
-    const YAML::Node ax = y.child(caps[c], "axis", k);
-    std::array<double, 3> axis{0, 0, 0};
-    if (!ax.IsScalar() || (ax.Scalar() != "x" && ax.Scalar() != "y" && ax.Scalar() != "z"))
-      y.fail(k + ".axis", "expected x, y or z");
-    axis[static_cast<std::size_t>(ax.Scalar()[0] - 'x')] = 1.0;
-    double rz = 0.0;
-    if (caps[c]["frame_rz"])
-      rz = y.number(caps[c], "frame_rz", k);
-    // Centre and axis are given in the link frame turned by rz about its z axis: map to the link frame.
-    const double cr = std::cos(rz), sr = std::sin(rz);
-    cap.center = {cr * center[0] - sr * center[1], sr * center[0] + cr * center[1], center[2]};
-    cap.axis = {cr * axis[0] - sr * axis[1], sr * axis[0] + cr * axis[1], axis[2]};
-    cap.radius = y.number(caps[c], "radius", k);
-    cap.length = y.number(caps[c], "length", k);
-    d.capsules.push_back(cap);
+  try {
+    const std::string text = vpYamlSchema::readTextFile(yamlFile);
+    const YAML::Node doc = vpYamlSchema::parseYaml(text, yamlFile);
+    vpPandaModelSchema::schema().load(vpYamlSchema::Reader(yamlFile, {}), doc, d);
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpSimException(vpSimException::badModelFile, std::string("Panda model file: ") + e.what());
+  } catch (const YAML::Exception &e) {
+    throw vpSimException(vpSimException::badModelFile, "Panda model file '" + yamlFile + "': YAML error: " + e.msg);
   }
   try {
     return vpPandaModel(d);

@@ -27,3 +27,8 @@ target_compile_definitions(test_sweep PRIVATE VPPROX_SWEEP_EXE="$<TARGET_FILE:vp
                                               VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>"
                                               VPPROX_STABILITY_MAP_EXE="$<TARGET_FILE:vpprox_stability_map>")
 add_dependencies(test_sweep vpprox_sweep vpprox_case vpprox_stability_map)
+# One schema for every input file (issue 15 item 1, Why 4, 5): config, --set, command line,
+# data/panda.yaml, and the generated README tables and fuzz dictionary.
+vpprox_add_gtest(test_input_schema TIMEOUT 60 SOURCES test_input_schema.cpp LIBS casestudy)
+target_compile_definitions(test_input_schema PRIVATE VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>")
+add_dependencies(test_input_schema vpprox_case)

@@ -285,8 +285,8 @@ TEST(CaseConfigPaper, LoadFromStringSameAsFile)
 TEST(CaseConfigErrors, OutOfRange)
 {
   expectError(edited("lambda: 0.8", "lambda: -1"), "neg_lambda",
-              {"key 'control.lambda'", "value -1 is out of range", "allowed: > 0 (finite)"});
-  expectError(edited("lambda: 0.8", "lambda: 0"), "zero_lambda", {"key 'control.lambda'", "value 0", "> 0"});
+              {"key 'control.lambda'", "value -1 is out of range", "allowed: in (0, 1000]"});
+  expectError(edited("lambda: 0.8", "lambda: 0"), "zero_lambda", {"key 'control.lambda'", "value 0", "(0, 1000]"});
   expectError(edited("noise_amplitude_m: 0.005", "noise_amplitude_m: -0.001"), "neg_noise",
               {"key 'sensors.noise_amplitude_m'", "value -0.001", "allowed: in [0, 0.1]"});
   expectError(edited("duration_s: 10.0", "duration_s: 0"), "zero_duration",
@@ -318,7 +318,7 @@ TEST(CaseConfigErrors, NotFinite)
 {
   expectError(edited("noise_amplitude_m: 0.005", "noise_amplitude_m: .nan"), "nan",
               {"key 'sensors.noise_amplitude_m'", "value .nan is not finite", "allowed: in [0, 0.1]"});
-  expectError(edited("lambda: 0.8", "lambda: .inf"), "inf", {"key 'control.lambda'", ".inf is not finite", "> 0"});
+  expectError(edited("lambda: 0.8", "lambda: .inf"), "inf", {"key 'control.lambda'", ".inf is not finite", "(0, 1000]"});
   expectError(edited("lambda: 0.8", "lambda: -.Inf"), "minf", {"key 'control.lambda'", "-.Inf is not finite"});
   expectError(edited("lambda: 0.8", "lambda: 1e999"), "overflow", {"key 'control.lambda'", "1e999 is not finite"});
   expectError(edited("position_m: [0.60, 0.0, 0.25]", "position_m: [0.60, .NaN, 0.25]"), "pos_nan",
@@ -328,7 +328,7 @@ TEST(CaseConfigErrors, NotFinite)
 TEST(CaseConfigErrors, WrongType)
 {
   expectError(edited("lambda: 0.8", "lambda: abc"), "abc",
-              {"key 'control.lambda'", "value 'abc' is not a number", "allowed: > 0 (finite)"});
+              {"key 'control.lambda'", "value 'abc' is not a number", "allowed: in (0, 1000]"});
   expectError(edited("lambda: 0.8", "lambda: [0.8]"), "list", {"key 'control.lambda'", "expected a number, got a list"});
   expectError(edited("lambda: 0.8", "lambda: 0x10"), "hex", {"key 'control.lambda'", "'0x10' is not a number"});
   expectError(edited("lambda: 0.8", "lambda:"), "empty", {"key 'control.lambda'", "has no value"});
@@ -364,7 +364,7 @@ TEST(CaseConfigErrors, Seed)
 TEST(CaseConfigErrors, MissingKey)
 {
   expectError(edited("  lambda: 0.8\n", ""), "missing_lambda",
-              {"key 'control.lambda'", "missing required key", "allowed: > 0"});
+              {"key 'control.lambda'", "missing required key", "allowed: in (0, 1000]"});
   expectError(edited("desired:\n  distance_m: 0.20\n", ""), "missing_desired", {"key 'desired'", "missing required key"});
   expectError("", "empty_file", {"the file is empty"});
   EXPECT_THROW(loadCaseConfig(tempPath("does_not_exist")), vpConfigError);
@@ -515,7 +515,7 @@ TEST(CaseConfigOverride, ValidatedTheSameWay)
   } catch (const vpConfigError &e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(kPaperPath + " (--set control.lambda=-1): key 'control.lambda': value -1 is out of range; "
-                                    "allowed: > 0 (finite)"),
+                                    "allowed: in (0, 1000]"),
               std::string::npos)
       << msg;
   }

@@ -95,7 +95,7 @@ inline CsvTable readCsvTable(const std::string &path)
 inline vpCaseConfig paperConfig(const std::vector<std::string> &sets = {})
 {
   vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
-  for (const std::string &s : sets) applyOverride(cfg, s);
+  applyOverrides(cfg, sets);
   return cfg;
 }
 

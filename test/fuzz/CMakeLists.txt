@@ -7,7 +7,6 @@ endif()
 add_executable(fuzz_config
   fuzz_config.cpp
   ${PROJECT_SOURCE_DIR}/src/casestudy/vpCaseConfig.cpp
-  ${PROJECT_SOURCE_DIR}/src/casestudy/vpYamlRead.cpp
 )
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/src/casestudy/include)
 target_link_libraries(fuzz_config PRIVATE yaml-cpp Eigen3::Eigen)

@@ -191,6 +191,18 @@ vpCaseConfig loadCaseConfigFromString(const std::string &text, const std::string
 void applyOverride(vpCaseConfig &cfg, const std::string &key, const std::string &value);
 /*! Parses one `--set key=value` argument and applies it. \throw vpConfigError if there is no '='. */
 void applyOverride(vpCaseConfig &cfg, const std::string &assignment);
+/*! Applies every `key=value` of \p assignments (the --set options) to the document first, then
+    validates the whole once: the order of the options does not matter, and two values valid only
+    together are accepted (the last one wins for the same key). \p cfg is unchanged if it throws. */
+void applyOverrides(vpCaseConfig &cfg, const std::vector<std::string> &assignments);
+
+/*! The configuration reference generated from the schema (the table of README.md between the
+    markers `<!-- schema:config begin -->` and `<!-- schema:config end -->`). */
+std::string vpCaseConfigSchemaMarkdown();
+/*! The key names and value names of the schema (the fuzz dictionary's entries). */
+std::vector<std::string> vpCaseConfigFuzzWords();
+/*! [lo, hi] of the integer key \p path of the schema (e.g. "cases[].id"), for the command lines. */
+std::pair<long long, long long> vpCaseConfigIntegerRange(const std::string &path);
 
 /*! Panda joint limits (rad) from the Franka documentation (shared/reference/panda-and-bullet.md). */
 extern const double kPandaQMin[7];
