@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Bounded libFuzzer run on the configuration loader (issue 5.3).
+# Bounded libFuzzer run on the loaders of the input files: config/paper.yaml, --set lines and
+# data/panda.yaml and the sweep files (issue 5.3, issue 15 item 1).
 #   scripts/fuzz.sh                    # 90 s, build in build-fuzz/
 #   FUZZ_SECONDS=600 scripts/fuzz.sh   # longer
 #   FUZZ_BUILD_DIR=... scripts/fuzz.sh
@@ -26,6 +27,10 @@ corpus="$BUILD_DIR/fuzz-corpus"
 artifacts="$BUILD_DIR/fuzz-artifacts"
 mkdir -p "$corpus" "$artifacts"
 cp "$root"/config/*.yaml "$corpus"/
+{ printf '%%'; cat "$root/data/panda.yaml"; } > "$corpus/panda.yaml.seed"  # '%': the data file's mode
+for f in "$root"/config/sweeps/*.yaml; do  # '@': the sweep files' mode
+  { printf '@'; cat "$f"; } > "$corpus/sweep-$(basename "$f").seed"
+done
 if compgen -G "$root/test/fuzz/corpus/*" >/dev/null; then
   cp "$root"/test/fuzz/corpus/* "$corpus"/
 fi

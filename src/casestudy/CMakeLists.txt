@@ -11,6 +11,7 @@ add_library(casestudy STATIC
   vpOutputFile.cpp
   vpCasePrediction.cpp
   vpSweep.cpp
+  vpSweepFile.cpp
   vpSchemaDoc.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -4,6 +4,9 @@
 // vpConfigError (or load), never a crash or another exception type.
 #include <casestudy/vpCaseConfig.h>
 
+#include <visp_proximity/sim/vpPandaModel.h>
+#include <visp_proximity/sim/vpSimException.h>
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -152,6 +155,17 @@ TEST(CaseConfigAdversarial, FuzzCorpus)
           EXPECT_EQ(cfg.overrides.size(), before.overrides.size()) << name << ": refused override recorded";
         }
       }
+    } else if (!text.empty() && text[0] == '%') {
+      // a robot data file (fuzz_config's '%' mode): loads, or a vpSimException naming the file
+      const std::string path = std::string(VPPROX_BINARY_DIR) + "/test_config_fuzz_panda.yaml";
+      std::ofstream(path, std::ios::binary) << text.substr(1);
+      try {
+        vpPandaModel::load(path);
+        ++loaded;
+      } catch (const vpSimException &ex) {
+        EXPECT_NE(ex.getStringMessage().find(path), std::string::npos) << name << ": " << ex.getStringMessage();
+      }
+      std::remove(path.c_str());
     } else {
       try {
         const vpCaseConfig cfg = loadCaseConfigFromString(text, "corpus.yaml");

@@ -1,10 +1,18 @@
-// libFuzzer target for the case-study configuration loader (issue 5.3).
-// Two modes, chosen by the first byte:
-//   '!' : the rest is a list of "key=value" lines, applied as --set overrides to config/paper.yaml
+// libFuzzer target for the loaders of the input files (issue 5.3, issue 15 item 1).
+// Three modes, chosen by the first byte:
+//   '!' : the rest is a list of "key=value" lines, applied as --set overrides to config/paper.yaml,
+//         one at a time and all at once (applyOverrides)
+//   '%' : the rest is a robot data file (data/panda.yaml), walked with its schema
+//         (src/sim/vpPandaModelSchema.h; the model's own checks, with ViSP, are not linked here)
+//   '@' : the rest is a sweep file (config/sweeps/*.yaml), loaded against config/paper.yaml
 //   else: the whole input is a YAML document given to loadCaseConfigFromString.
-// The only exception allowed out of the loader is vpConfigError: anything else (a yaml-cpp
-// exception, std::out_of_range, ...) escapes, std::terminate aborts and libFuzzer reports a crash.
+// The only exceptions allowed out of the loaders are vpConfigError and vpYamlSchema::Error:
+// anything else (a yaml-cpp exception, std::out_of_range, ...) escapes, std::terminate aborts and
+// libFuzzer reports a crash.
 #include <casestudy/vpCaseConfig.h>
+#include <casestudy/vpSweep.h>
+
+#include "../../src/sim/vpPandaModelSchema.h"
 
 #include <cmath>
 #include <cstddef>
@@ -13,6 +21,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -45,6 +54,22 @@ void checkInvariants(const vpCaseConfig &c)
   if (!ok)
     std::abort();
 }
+
+// A robot data file that passed its schema holds finite values within the documented ranges.
+void checkPanda(const vpPandaModelData &d)
+{
+  bool ok = !d.capsules.empty() && d.capsules.size() <= 64;
+  for (int i = 0; i < 7; ++i)
+    ok = ok && d.links[i].mass >= 0.01 && d.links[i].mass <= 50 && d.qdotMax[i] > 0 && d.qdotMax[i] <= 10 &&
+         d.tauMax[i] >= 1 && d.tauMax[i] <= 1000 && std::isfinite(d.qMin[i]) && std::isfinite(d.qMax[i]);
+  for (const auto &c : d.capsules) {
+    const double n = c.axis[0] * c.axis[0] + c.axis[1] * c.axis[1] + c.axis[2] * c.axis[2];
+    ok = ok && c.link >= 0 && c.link <= 7 && std::fabs(n - 1.0) < 1e-9 && c.radius > 0 && std::isfinite(c.center[0]) &&
+         std::isfinite(c.center[1]) && std::isfinite(c.center[2]);
+  }
+  if (!ok)
+    std::abort();
+}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)
@@ -54,13 +79,43 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     vpCaseConfig cfg = *paperConfig();
     std::istringstream lines(input.substr(1));
     std::string line;
+    std::vector<std::string> all;
     int n = 0;
     while (std::getline(lines, line) && n++ < 8) {
+      all.push_back(line);
       try {
         applyOverride(cfg, line);
         checkInvariants(cfg);
       } catch (const vpConfigError &) {
       }
+    }
+    try {
+      vpCaseConfig c = *paperConfig();
+      applyOverrides(c, all);
+      checkInvariants(c);
+    } catch (const vpConfigError &) {
+    }
+    return 0;
+  }
+  if (!input.empty() && input[0] == '@') {
+    try {
+      const vpSweepSpec s = loadSweepFromString(input.substr(1), "sweep.yaml", *paperConfig());
+      if (s.axes.empty() || s.axes.size() > 8 || s.laws.empty())
+        std::abort();
+      for (const auto &a : s.axes)
+        if (a.values.empty() && !(std::isfinite(a.start) && std::isfinite(a.stop)))
+          std::abort();
+    } catch (const vpConfigError &) {
+    }
+    return 0;
+  }
+  if (!input.empty() && input[0] == '%') {
+    try {
+      vpPandaModelData d;
+      const YAML::Node doc = vpYamlSchema::parseYaml(input.substr(1), "panda.yaml");
+      vpPandaModelSchema::schema().load(vpYamlSchema::Reader("panda.yaml", {}), doc, d);
+      checkPanda(d);
+    } catch (const vpYamlSchema::Error &) {
     }
     return 0;
   }
