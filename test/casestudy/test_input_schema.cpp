@@ -3,6 +3,7 @@
 // data/panda.yaml; and the generated documentation and fuzz dictionary equal the committed ones.
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpSchemaDoc.h>
+#include <casestudy/vpSweep.h>
 
 #include <visp_proximity/sim/vpPandaModel.h>
 #include <visp_proximity/sim/vpSimException.h>
@@ -238,6 +239,43 @@ TEST(InputSchemaPanda, AsStrictAsTheConfiguration)
         << e.getStringMessage();
   }
   EXPECT_EQ(pandaError("name: franka_panda", "name: franka_panda"), "") << "the real file loads";
+}
+
+// ---- sweep files ----------------------------------------------------------------------------
+
+// The sweep files are read by the same machinery: bounded, quoted numbers refused, line numbers.
+TEST(InputSchemaSweep, SameReadersAsTheConfiguration)
+{
+  const vpCaseConfig cfg = loadCaseConfig(kPaperPath);
+  const std::string theta = readBytes(std::string(VPPROX_CONFIG_DIR) + "/sweeps/theta.yaml");
+  ASSERT_NO_THROW(loadSweepFromString(theta, "sweep.yaml", cfg));
+  struct Bad {
+    const char *from, *to, *key, *what;
+  };
+  const Bad bad[] = {
+      {"  case: 4", "  case: \"4\"", "sweep.case", "quoted"},
+      {"count: 121", "count: '121'", "sweep.axes[0].range.count", "quoted"},
+      {"start: -60", "start: 1e-400", "sweep.axes[0].range.start", "underflow"},
+      {"  seed: 1", "  seed: 1\n  seed: 2", "sweep.seed", "duplicate key"},
+  };
+  for (const Bad &b : bad) {
+    const std::string t = edited(theta, b.from, b.to);
+    try {
+      loadSweepFromString(t, "sweep.yaml", cfg);
+      ADD_FAILURE() << b.to << " accepted";
+    } catch (const vpConfigError &e) {
+      const std::string msg = e.what();
+      EXPECT_TRUE(contains(msg, "key '" + std::string(b.key) + "'")) << b.to << ": " << msg;
+      EXPECT_TRUE(contains(msg, b.what)) << b.to << ": " << msg;
+      EXPECT_TRUE(contains(msg, "sweep.yaml:")) << "a line number: " << msg;
+    }
+  }
+  try {
+    loadSweep("/dev/zero", cfg);
+    ADD_FAILURE() << "/dev/zero accepted";
+  } catch (const vpConfigError &e) {
+    EXPECT_TRUE(contains(e.what(), "more than 1048576 bytes")) << e.what();
+  }
 }
 
 // ---- the command line -----------------------------------------------------------------------
