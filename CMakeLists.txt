@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 cmake_minimum_required(VERSION 3.16)
 project(visp_proximity VERSION 0.1.0 LANGUAGES CXX)
 

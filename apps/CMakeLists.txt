@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # The executables: thin front ends over the libraries.
 add_executable(vpprox_case vpprox_case.cpp)
 target_link_libraries(vpprox_case PRIVATE casestudy CLI11::CLI11)

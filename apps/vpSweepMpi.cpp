@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // MPI mode of vpprox_sweep: see vpSweepMpi.h.
 #include "vpSweepMpi.h"
 

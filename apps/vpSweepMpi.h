@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // MPI mode of vpprox_sweep (issue 18): the same sweep distributed over the ranks of an Open MPI
 // job. Rank 0 owns the output folder (vpSweepSession: lock, journal, points.csv, summary.md) and
 // hands out the pending point-runs in chunks as ranks ask for them, so that a slow point never

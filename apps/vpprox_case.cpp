@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpprox_case: the case-study runs of Thomas & Chaumette (RA-L 2023), Section IV, on the
 // simulated Panda. Thin: parse options, load and validate the configuration, call the runner.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpprox_stability_map: the stability criterion of section III (eq. 16-18, 28-29) as a function
 // of the model errors, without simulation: at the desired pose and at the configured initial
 // pose, for both arrays and both laws. Explains where a case sits relative to the stability

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpprox_sweep: convergence domains and error budgets of the case study (issues 13, 18). Runs every
 // point of a sweep file (a grid or a seeded random design over configuration keys) for its
 // arrays and laws, on the Bullet Panda or the kinematic end effector, beside the stability

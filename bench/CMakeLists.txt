@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Benchmarks (issue 7): one Google Benchmark binary. Not a timed ctest; two checks so it can't rot:
 # bench_smoke (the fast benchmarks, a few ms each) and bench_check (the "both results equal"
 # precondition, also as the gtest test_bench_equal).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The benchmark's "both results equal" precondition as a test: our control step and ViSP's
 // vpServo (SVD pseudo-inverse) give the same velocity on the inputs the benchmark times.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Issue 20: the MuJoCo baseline is the same system as the project's before it is timed against it.
 //   - forward kinematics of the generated MJCF = vpPandaModel's, to 1e-9 m / 1e-9;
 //   - rangefinder readings = the analytic ray/plane intersection (and -1 where the ray misses);

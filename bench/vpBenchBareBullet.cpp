@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Bare Bullet Panda world: the baseline step of issue 7 part 2 (see vpBenchBareBullet.h).
 // The multibody is set up as src/sim/vpRobotPandaSim.cpp does (Impl::build), minus the colliders.
 #include "vpBenchBareBullet.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpBenchBareBullet.h
   \brief The baseline of issue 7 part 2: a bare Bullet world holding only the Panda btMultiBody,

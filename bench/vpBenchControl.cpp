@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Inputs and equality checks of the control-step benchmarks (issue 7, part 1).
 #include "vpBenchControl.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpBenchControl.h
   \brief Inputs and equality checks shared by the benchmark binary (vpprox_bench) and its gtest

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The MuJoCo baseline of issue 20: MJCF from vpPandaModel and its stepping (see vpBenchMujoco.h).
 #include "vpBenchMujoco.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpBenchMujoco.h
   \brief The peer baseline of issue 20: the same Panda scene in MuJoCo (2.2.2, Debian's

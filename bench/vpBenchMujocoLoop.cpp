@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The case-study closed loop on MuJoCo (see vpBenchMujocoLoop.h): the steps of
 // src/casestudy/vpClosedLoop.cpp, with the plant replaced by vpBenchMujoco.
 #include "vpBenchMujocoLoop.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpBenchMujocoLoop.h
   \brief The case-study closed loop of vpClosedLoop (src/casestudy) with MuJoCo as the physics

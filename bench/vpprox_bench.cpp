@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpprox_bench: where the time of a closed-loop run goes, against real baselines (issue 7).
 //
 //   part 1: one control step, ours (closed-form L^+ = P L^-, eq. (19)-(21)) vs ViSP's vpServo

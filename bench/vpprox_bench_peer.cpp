@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpprox_bench_peer (issue 20): the project's Bullet simulation against the peer a user would pick
 // instead, MuJoCo, on the same work, side by side in one run (scripts/bench.sh interleaves the
 // repetitions at random and prints the ratios):

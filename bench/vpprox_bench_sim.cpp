@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpprox_bench, part 2: one 1 kHz step of the closed loop on the simulated Panda, broken down,
 // against a bare Bullet step of the same arm (vpBenchBareBullet); a 10 s closed-loop run for
 // the real-time factor. The closed loop mirrors src/casestudy/vpCaseRunner.cpp: at 100 Hz

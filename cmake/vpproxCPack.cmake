@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Debian package of the installed tree: `cpack -G DEB` in the build folder (or --config
 # <build>/CPackConfig.cmake). The dependencies are the Debian packages a user of the installed
 # headers, libraries and tools needs (scripts/setup.sh installs them for a build).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # API documentation of the installed headers (include/visp_proximity, without detail/: the kernels
 # behind the classes are not a public API) with Doxygen from Debian's `doxygen` package:
 #   cmake --build build --target doc        -> build/docs/html/index.html

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Benchmarks of issue 7: builds in Release, runs vpprox_bench (control step vs vpServo, the closed
 # loop against a bare Bullet step, real-time factor), prints the real-time factor of case I (issue
 # 20) and times the 16-run suite with 1 and 2 jobs.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Bounded libFuzzer run on the loaders of the input files: config/paper.yaml, --set lines and
 # data/panda.yaml and the sweep files (issue 5.3, issue 15 item 1).
 #   scripts/fuzz.sh                    # 90 s, build in build-fuzz/

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # The paper's 16 runs under three choices the paper leaves open (issue 16), everything else as
 # config/paper.yaml:
 #   joint_velocities   the law outputs joint velocities from the robot Jacobian (control.command)

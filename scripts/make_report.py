@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Writes results/REPORT.md: per case, the paper's claim beside what our simulation measured.
 
 Usage: /usr/bin/python3 scripts/make_report.py [results_dir]      (default: results; --help for the options)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Mutation testing of the case-study runner, the simulated sensors, the kinematic plant, the CSV
 # writer and the renderer (issue 14 item 6). Not in CI: it rebuilds and reruns test binaries once
 # per mutant (~1-3 min each on 2 cores).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # The paper's 16 runs under each of the four readings of the normal error theta (issue 12):
 # cases[*].normal_estimate = rotated_true | fixed_desired | fixed_in_base | fitted, everything
 # else as config/paper.yaml. Writes <results>/normal_estimate/<reading>/ (CSVs + summary.csv).

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Figures in the layout of the paper's Fig. 4-7 from the case-study CSV files (README, "CSV output").
 
     /usr/bin/python3 scripts/plot_results.py results                  # PNG, 300 dpi

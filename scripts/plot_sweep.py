@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Maps of a vpprox_sweep result folder (points.csv): outcome and time to converge over the axes.
 
     /usr/bin/python3 scripts/plot_sweep.py results/sweeps/theta

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Attributes the samples of `perf script` (DWARF call graphs of vpprox_bench BM_RunCase) inside
 runCase: to Bullet's stepSimulation (the bare physics) or to the function directly under runCase
 that they are in, with one more level for the largest. Prints each as a percentage of the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Where the real runner's time goes outside Bullet (issue 7): samples BM_RunCase (case 1 of
 # config/paper.yaml) with perf's DWARF call graphs, and attributes every sample inside runCase to
 # Bullet's stepSimulation or to the function under runCase it is in (scripts/profile_breakdown.py).

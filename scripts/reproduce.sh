@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # One command: install dependencies, build, run the paper's 16 case-study runs (4 cases x
 # {minimal, redundant} x {classical, new}), the same 16 under the four readings of the normal error
 # (scripts/normal_readings.sh), plot them and write results/REPORT.md.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Installs every Debian package the project uses (build, tests, plots, fuzzing, video, API
 # documentation, the Debian package by CPack).
 # Called by scripts/test.sh and scripts/reproduce.sh; safe to run again.

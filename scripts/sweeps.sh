@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # The shipped sweeps of config/sweeps/ (issue 13): each run by vpprox_sweep (Release build in
 # build/), results in results/sweeps/<name>/ (points.csv, summary.md), then their maps
 # (scripts/plot_sweep.py, PNG + PDF in results/sweeps/<name>/figures/).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # One command: install dependencies, configure, build and run the whole test suite (ctest).
 #   scripts/test.sh                 # Release build in build/
 #   BUILD_DIR=... BUILD_TYPE=... scripts/test.sh

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # Helper: one GoogleTest executable registered with ctest (each TEST a ctest case), with a
@@ -18,6 +19,8 @@ endfunction()
 add_subdirectory(proximity)
 add_subdirectory(sim)
 add_subdirectory(casestudy)
+# The SPDX line of the LICENSE in every source file (issue 19).
+add_test(NAME spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_spdx.sh ${PROJECT_SOURCE_DIR})
 add_subdirectory(install)
 if(VPPROX_BUILD_FUZZ)
   add_subdirectory(fuzz)

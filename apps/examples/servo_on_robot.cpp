@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The proximity servo loop of Thomas & Chaumette (RA-L 2023) written against ViSP's vpRobot: the
 // paper's case I (redundant array, new law, lambda = 0.8, desired distance 20 cm, n^_T from the
 // plane fitted to the readings) on the simulated Panda, vpRobotPandaSim, and, with the same loop, on

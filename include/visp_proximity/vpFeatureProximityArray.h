@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpFeatureProximityArray.h
   \brief The 3 task features s = C delta of a proximity array as a ViSP visual feature.

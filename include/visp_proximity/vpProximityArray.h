@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpProximityArray.h
   \brief Proximity array of 3 <= N <= 16 thin-field sensors (any origins and unit axes in F_E; the

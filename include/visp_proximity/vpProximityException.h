@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpProximityException.h
   \brief Exception thrown by the proximity servo library on bad input or degenerate geometry.

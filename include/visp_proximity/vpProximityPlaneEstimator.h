@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpProximityPlaneEstimator.h
   \brief Estimate of the target plane (n_T, D) in F_E from the array's own readings, for the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpProximityStability.h
   \brief Stability analysis of the closed loop (Thomas & Chaumette, RA-L 2023, section III,

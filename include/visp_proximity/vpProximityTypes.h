@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpProximityTypes.h
   \brief Fixed-size types and thresholds of the proximity servo library (Thomas & Chaumette,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpServoProximity.h
   \brief Task class modelled on vpServo for plane-to-plane positioning by proximity-based control

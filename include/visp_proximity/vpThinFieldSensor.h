@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpThinFieldSensor.h
   \brief Thin-field range finder (Thomas & Chaumette, RA-L 2023, section II, eq. (1)-(5)).

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # A sweep of vpprox_sweep on a SLURM cluster, two ways (issue 18). Submit from the repository's
 # root, after a Release build in build/ on a shared file system:
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # casestudy - internal library of the case-study apps: YAML configuration and its validation,
 # the scene built from it, the closed-loop runner, CSV output. Not installed.
 add_library(casestudy STATIC

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Loader and validator of the case-study configuration (config/paper.yaml), see vpCaseConfig.h.
 // Every key is one entry of the schema below (path, type, range, default, unit, doc and the
 // setter that stores it); vpYamlSchema::Schema walks the document with it, then checks the

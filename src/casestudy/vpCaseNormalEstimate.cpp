@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The estimated normal under the four readings of theta: see vpCaseNormalEstimate.h.
 #include <casestudy/vpCaseNormalEstimate.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The two plants of the case-study closed loop: see vpCasePlant.h.
 #include <casestudy/vpCasePlant.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The stability criterion predicted without simulation: see vpCasePrediction.h.
 #include <casestudy/vpCasePrediction.h>
 

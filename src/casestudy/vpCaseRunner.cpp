@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // One closed-loop run of the case study (Section IV). See vpCaseRunner.h and the README.
 #include <casestudy/vpCaseRunner.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The physical set-up of the case study (Section IV): see vpCaseScene.h.
 #include <casestudy/vpCaseScene.h>
 #include <casestudy/vpPackagePaths.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The case-study closed loop, one control step per call: see vpClosedLoop.h and the README.
 #include <casestudy/vpClosedLoop.h>
 

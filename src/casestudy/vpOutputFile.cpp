@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Checked, atomic result files and output-folder locks: see vpOutputFile.h.
 #include <casestudy/vpOutputFile.h>
 

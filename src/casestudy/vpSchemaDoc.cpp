@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The documentation generated from the input files' schemas, see vpSchemaDoc.h.
 #include <casestudy/vpSchemaDoc.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Sweeps of the case study: the sweep file, its points, the point-runs, the journal and the
 // outputs. See vpSweep.h.
 #include <casestudy/vpSweep.h>

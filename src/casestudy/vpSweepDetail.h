@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Internal to the sweep (not installed): what the sweep file's loader (vpSweepFile.cpp) and the
 // sweep's runs (vpSweep.cpp) share.
 #pragma once

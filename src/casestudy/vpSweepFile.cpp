@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The sweep file (config/sweeps/*.yaml): its loader and the helpers the sweep shares with it.
 // Read with the project's schema machinery (src/common/vpYamlSchema.h, through vpYamlRead.h):
 // bounded reads, unknown and duplicate keys, quoted numbers, ranges, line numbers. Kept apart from

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpYamlRead.h
   \brief Internal (not installed): the strict YAML reading of the case-study files (configuration

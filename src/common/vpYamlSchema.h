@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpYamlSchema.h
   \brief Internal, header-only (not installed, not in include/): the strict YAML reading and the

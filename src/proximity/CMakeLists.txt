@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # visp_proximity::proximity - the servo library (ViSP + Eigen, no Bullet).
 add_library(proximity
   vpProximityKernel.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // s = C delta of a proximity array as a ViSP feature (eq. 6-11), usable with vpServo.
 #include <visp_proximity/vpFeatureProximityArray.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Proximity array, Thomas & Chaumette RA-L 2023, Fig. 2, eq. (6)-(11), Table I; any sensor layout.
 #include <visp_proximity/vpProximityArray.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Internal (not installed): turns a kernel Status into a vpProximityException with a clear message.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Allocation-free kernels of the proximity servo (Thomas & Chaumette, RA-L 2023).
 // Every quantity is expressed in F_E. Indices i+ / i- are circular on {0, 1, 2}.
 #include "vpProximityKernel.h"

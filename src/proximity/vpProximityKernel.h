@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpProximityKernel.h
   \brief Allocation-free fixed-size Eigen kernels behind the public classes: private to the servo

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Plane estimate from the array's readings: hit points m_Si of eq. (8), exact plane (N = 3) or
 // total least squares (N >= 4). Thomas & Chaumette RA-L 2023, section II.
 #include <visp_proximity/vpProximityPlaneEstimator.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Stability analysis, Thomas & Chaumette RA-L 2023 section III, eq. (14)-(18), (28)-(40).
 //
 // Notation: true model (beta_i, m_i = m_beta_i, n = n_T), estimated model (b_i = beta^_i,

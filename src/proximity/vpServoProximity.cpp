@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Proximity-based servo, Thomas & Chaumette RA-L 2023, eq. (12), (19)-(21); joint-space laws and
 // secondary tasks as vpServo's eye-in-hand laws (see vpServoProximity.h for the equations).
 #include <visp_proximity/vpServoProximity.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Thin-field range finder, Thomas & Chaumette RA-L 2023 section II, eq. (1)-(5).
 #include <visp_proximity/vpThinFieldSensor.h>
 

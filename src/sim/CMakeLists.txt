@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # visp_proximity::sim - Panda model, Bullet world, ray-cast proximity sensors, renderer.
 # Bullet stays inside: no Bullet header in include/visp_proximity/sim.
 add_library(sim

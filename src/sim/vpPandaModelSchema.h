@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpPandaModelSchema.h
   \brief Internal, header-only (not installed): the schema of the robot data file

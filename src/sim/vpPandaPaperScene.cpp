@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The paper's scene (Section IV): see vpPandaPaperScene.h.
 #include <visp_proximity/sim/vpPandaPaperScene.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Headless painter's-algorithm renderer of a vpSceneSnapshot (issue 6, point 1).
 #include <visp_proximity/sim/vpSceneRenderer.h>
 

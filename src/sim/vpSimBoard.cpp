@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The target board as geometry: see vpSimBoard.h.
 #include <visp_proximity/sim/vpSimBoard.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimDetail.h
   \brief Small helpers shared by the sources of the sim library (internal, not installed).

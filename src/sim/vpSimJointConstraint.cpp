@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The arm's joint motors and limit rows as one constraint: see vpSimJointConstraint.h. The row
 // values follow Bullet 3.24's btMultiBodyJointMotor, btMultiBodyJointLimitConstraint and
 // btMultiBodyConstraint::fillMultiBodyConstraint operation for operation (same expressions, same

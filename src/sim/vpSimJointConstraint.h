@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimJointConstraint.h
   \brief The arm's joint motors and joint-limit rows as one Bullet multibody constraint (internal to

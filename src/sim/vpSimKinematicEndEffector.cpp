@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 #include <visp_proximity/sim/vpSimKinematicEndEffector.h>
 
 #include <cmath>

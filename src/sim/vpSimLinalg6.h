@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimLinalg6.h
   \brief Fixed-size 6x6 root-free Cholesky (L D L^T) factorization and solve for the simulator's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The four readings of the paper's normal error theta (issue 12): each run's logged n^_T is checked
 // against the definition of its reading, computed here from the logged columns and the
 // configuration (not through vpCaseNormalEstimate), and normal_error_deg against the angle between

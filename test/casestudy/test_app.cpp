@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Tests of the vpprox_case executable (issue 4 point 6, issue 5 point 2, issue 6 point 3): run as
 // a user would, through the shell, on short runs (1-3 s of simulated time). The path of the
 // binary comes from CMake ($<TARGET_FILE:vpprox_case>).

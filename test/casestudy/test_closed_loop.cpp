@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Tests of the closed loop on its two plants (issue 13, item 1): the Bullet Panda and the ideal
 // kinematic end effector run the same law on the same scene and must give the same noise-free
 // task error where the Panda tracks the twist; on the kinematic plant, the perfect model of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Tests of the case-study configuration: the real config/paper.yaml holds the paper's numbers
 // (Tables I-III, case IV, Section IV text), and every kind of bad input is rejected with a message
 // naming the file, the key, the value and what is allowed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Regression tests for inputs that stress the configuration loader: deep nesting (yaml-cpp's
 // parser recurses per level), quotes that hide brackets, aliases, huge maps, binary bytes, and
 // the inputs the fuzzer (test/fuzz/fuzz_config.cpp) kept in test/fuzz/corpus/. Each must give a

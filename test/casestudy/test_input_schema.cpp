@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // One schema for every input file (issue 15, item 1 and Why 4, 5): regressions of each input
 // that was once accepted or misreported, in config/paper.yaml, --set, the command line and
 // data/panda.yaml; and the generated documentation and fuzz dictionary equal the committed ones.

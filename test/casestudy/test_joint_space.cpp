@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The joint-space command and its secondary task in the case-study loop (issue 16, item 3), and the
 // rule that picks the initial joint configuration among inverse-kinematics solutions.
 //  - control.command / control.secondary_task / robot.ik_seed: defaults, values, the cross-key

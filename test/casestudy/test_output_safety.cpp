@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Nothing lost, nothing silently wrong (issue 15, items 2, 3, 5): checked and atomic result files
 // (vpAtomicFile), output-folder locks (vpOutputLock), and both executables run as child processes
 // against real write failures (a full 64 KiB tmpfs when mounting is permitted, RLIMIT_FSIZE and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Tests of the case-study runner (issue 4 point 6, issue 5 point 2): the CSV contract, determinism,
 // the closed-loop behaviour the paper predicts for case I (exponential decay) and case III (both
 // laws give the same task error when the normal is exact, eq. (39)), and one provoked run per

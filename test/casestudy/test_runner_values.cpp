@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The runner's numbers checked for value (issue 14, items 2-4): each quantity the README's results
 // table and results/REPORT.md are made of is recomputed here from the run's own CSV by an
 // independent route (the README's rules written out, vpProximityStability, vpPandaModel's forward

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Tests of vpprox_sweep (issue 13 items 2, 3, 5): the sweep file's validation (one test per rule,
 // through the executable: exit 2, the message names the file and the key, nothing written), the
 // independence of the results from --jobs, resuming after a killed run, a sweep point against the

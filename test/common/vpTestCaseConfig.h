@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Field-by-field comparison of two case-study configurations, and the invariants every validated
 // configuration holds (those of the fuzz target test/fuzz/fuzz_config.cpp, and the README's
 // ranges and cross-key rules). Both name the first field that differs or breaks a rule.

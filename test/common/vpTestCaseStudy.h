@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Helpers shared by the case-study value tests: a strict CSV table that keeps each field's text,
 // the paper configuration with overrides, run specs, the pose of a logged row, and the analytic
 // noise-free readings of an array in front of the board (an independent ray/plane computation).

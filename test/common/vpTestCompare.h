@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Matrix comparison helper for tests: reports the first differing entry.
 #pragma once
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // CSV helpers shared by the case-study tests.
 #pragma once
 

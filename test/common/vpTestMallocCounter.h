@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Counting heap allocations for the no-allocation tests: the glibc malloc family itself is
 // replaced (ViSP's vpArray2D allocates with malloc/realloc, and operator new ends in malloc),
 // forwarding to glibc's __libc_* entry points. Include in exactly one source file of a test

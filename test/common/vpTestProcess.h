@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Running the project's executables from the tests: a command through the shell, its exit code
 // and its captured output, and reading a file whole.
 #pragma once

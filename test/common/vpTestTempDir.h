@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // A fresh directory for one test, under the build directory (unique per process); removed at the
 // end of the test unless it failed (then kept for inspection).
 #pragma once

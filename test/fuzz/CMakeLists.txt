@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # libFuzzer target for the loaders of the input files (configuration, --set, data/panda.yaml, sweep files) (VPPROX_BUILD_FUZZ=ON, clang only; see
 # scripts/fuzz.sh). The loader's sources are compiled straight into the fuzz binary, with
 # yaml-cpp and Eigen only, so that the clang build stays small (no ViSP, no Bullet).

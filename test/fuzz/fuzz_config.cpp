@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // libFuzzer target for the loaders of the input files (issue 5.3, issue 15 item 1).
 // Three modes, chosen by the first byte:
 //   '!' : the rest is a list of "key=value" lines, applied as --set overrides to config/paper.yaml,

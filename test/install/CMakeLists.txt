@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # The installed package as a user meets it (issue 19): each test installs this build (or a shared
 # build of the sources) into its own temporary prefix and uses it; see install_and_consume.cmake.
 #   install_and_consume    find_package(visp_proximity), no components: consumer + installed example

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # cmake -P script of the install tests (test/install/CMakeLists.txt): installs BUILD_DIR (or a
 # shared build of SOURCE_DIR) into WORK_DIR/prefix and uses it as a user would. MODE:
 #   all        find_package(visp_proximity) with no components: the consumer and the installed example

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Tests of the servo library (issue 2).
 vpprox_add_gtest(test_proximity_sensor SOURCES testThinFieldSensor.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_array SOURCES testProximityArray.cpp LIBS proximity)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpFeatureProximityArray inside ViSP's vpServo gives the velocity of vpServoProximity's classical law.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpProximityArray: Table I readings, L_e (eq. 7-8, 10-11) against central finite differences of
 // the ray/plane readings under a motion exp(v t) of F_E, construction checks.
 #include <gtest/gtest.h>

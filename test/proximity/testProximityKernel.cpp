@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpProximityKernel: the one-pass controlStep() against the separate kernels it fuses, the
 // compile-time paths of reduce() (C = I through eq. (8); N = 3, 4 unrolled) against a direct
 // evaluation of eq. (8)/(11), and the statuses of both on degenerate inputs.

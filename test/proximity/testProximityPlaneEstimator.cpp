@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpProximityPlaneEstimator: exact on noise-free readings (paper arrays, other ring arrays, sensors
 // off the rings), orientation and sign of D against vpPlane / vpProximityArray::measure, bias and
 // spread under the paper's U[-a, a] noise against error propagation (Jacobian and Hessian by

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Stability analysis (section III): closed forms (30)-(38) against the direct products (28)-(29),
 // perfect model, exact normal (39), Gershgorin closed forms against the generic analysis.
 #include <gtest/gtest.h>

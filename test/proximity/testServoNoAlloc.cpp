@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // computeControlLaw(delta, n, v) and the kernel gershgorin() must not allocate on the heap once v
 // has size 6: global operator new is replaced by a counting one in this test binary.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpServoProximity: closed-form L^+ = P L^- (eq. 19-21) against the SVD pseudo-inverse, the
 // generalized-inverse properties (eq. 24-27), the paper's sanity check, degenerate inputs.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpThinFieldSensor: readings against hand-computed ray/plane values, L_S (eq. 3-4) and the
 // shifting law (eq. 5) against central finite differences of the geometric reading.
 #include <gtest/gtest.h>

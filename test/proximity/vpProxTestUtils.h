@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Shared helpers of the proximity tests: seeded random valid configurations, ray/plane readings,
 // plane motion under a velocity of F_E (exponential map).
 #pragma once

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
 """scripts/plot_results.py on a small synthetic results folder (issue 19, item 4).
 
 Plain unittest, run with Debian's /usr/bin/python3 (python3-matplotlib, python3-numpy):

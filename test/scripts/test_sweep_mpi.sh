@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-or-later
 # vpprox_sweep beyond one machine (issue 18): the MPI mode and the shards give the same points.csv
 # and summary.md bytes as --jobs 1; a rank killed mid-sweep stops the job with a message naming
 # the journal, keeps every finished point-run, and a rerun (without MPI) resumes to the same bytes.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # tests of visp_proximity::sim
 vpprox_add_gtest(test_sim_panda_model SOURCES test_panda_model.cpp LIBS sim)
 vpprox_add_gtest(test_renderer SOURCES test_renderer.cpp LIBS sim)

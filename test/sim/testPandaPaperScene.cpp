@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The paper's scene as a public helper (issue 17, items 2-3): its numbers are config/paper.yaml's,
 // one tilt convention (from the horizontal), the desired and initial poses, the inverse kinematics
 // within the joint limits, loadDefault() without a macro, the capsule/board query.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpRobotPandaSim as a ViSP robot (issue 17, item 1): the usual vpRobot calls give the model's
 // matrices and poses, the robot states and the sampling time behave as documented, the tool frame
 // (set_eMc) and the conversion trap of get_eJe(vpMatrix &) is gone.

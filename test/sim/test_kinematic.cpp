@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Tests of the ideal velocity-resolved end effector (vpSimKinematicEndEffector), the `kinematic`
 // plant of the case study: its motion is the exact SE(3) exponential of the held twist, its ray
 // casts are the analytic ray/rectangle intersection (and agree with the Bullet Panda's), and the

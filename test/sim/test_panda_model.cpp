@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Panda model: data file loading, forward kinematics and geometric Jacobians vs central finite
 // differences taken on SE(3) through the exponential map.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Tests of the headless scene renderer and video writer (issue 6, point 3).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Simulated Panda: Bullet vs model kinematics, velocity tracking vs solver iterations, joint and
 // torque limits, command frames and saturation, singularity handling, determinism.
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // Ray-cast proximity sensors: accuracy vs the analytic ray/plane intersection, no-hit and
 // out-of-range, robot filtering, noise, sampling and latency, and the tie with the servo
 // library's interaction matrix (finite differences of simulated readings vs L_S v).

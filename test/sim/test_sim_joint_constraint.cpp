@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // vpSimJointConstraint (src/sim, internal) against what it replaces: seven btMultiBodyJointMotor and
 // seven joint-limit constraints (Bullet's, with the upper-bound row's -1 on side A as the simulator
 // had them), added to the world motor, limit, motor, ... It must give the solver the same rows

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The simulator's fixed-size 6x6 root-free Cholesky (src/sim/vpSimLinalg6.h) against Eigen's LLT
 // and LDLT, which it replaces in the Cartesian-to-joint conversion: the factors reproduce A, the
 // solution is Eigen's, and the positive-definiteness decision is Eigen::LLT's, on matrices whose

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpPandaModel.h
   \brief Immutable model of the Franka Emika Panda (kinematics, limits, dynamics, capsules),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpPandaPaperScene.h
   \brief The set-up of Thomas & Chaumette (RA-L 2023), Section IV, on the simulated Panda: the

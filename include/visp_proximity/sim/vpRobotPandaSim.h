@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpRobotPandaSim.h
   \brief Bullet-backed simulated Franka Panda with a planar target: a vpRobot with the frames,
@@ -55,8 +56,8 @@ struct vpRobotPandaSimParams {
       solver unless it falls back). >= 0. */
   double solverResidualThreshold{0.0};
   double gravity{9.81};  //!< m/s^2 along -z of F_0, >= 0
-  /*! Add a btMultiBodyJointLimitConstraint per joint as a backstop to the braking of the command
-      (class description, step 3). Each adds two solver rows per joint at every step. */
+  /*! Add the rows of a btMultiBodyJointLimitConstraint per joint as a backstop to the braking of
+      the command (class description, step 3): a row only for a joint at or past a limit. */
   bool jointLimitConstraints{true};
   /*! Singularity handling of Cartesian commands: when the smallest singular value sigma_min of
       fJe (6x7, mixed units m and rad) is below this threshold, the pseudo-inverse is replaced by
@@ -139,8 +140,10 @@ struct vpRobotPandaSimParams {
      which the joint can still stop at the limit with its maximum deceleration, and 0 once there.
      jointLimitReached() then returns its index (so the runner sees the limit coming, while
      braking, before it is touched). The other joints keep their command, so the F_E twist is no longer the commanded
-     one (the caller is expected to stop). A btMultiBodyJointLimitConstraint per joint backs this up;
-  4. one btMultiBodyJointMotor per joint tracks qdot* with max impulse tau_max * dt, so the motor
+     one (the caller is expected to stop). The rows of a btMultiBodyJointLimitConstraint per joint back this up;
+  4. the rows of one btMultiBodyJointMotor per joint track qdot* with max impulse tau_max * dt (the
+     motor and limit rows of the 7 joints are built by one internal constraint, with the same numbers
+     in the same order, and without Bullet's side-B pass whose result is zero), so the motor
      torque never exceeds tau_max (gravity is held by the same motors, as the real robot's
      internal gravity compensation would);
   5. Bullet steps once: stepSimulation(dt, 0, dt). The motor, limit (and contact) rows are solved

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSceneRenderer.h
   \brief Headless (CPU, no display) renderer of a vpSceneSnapshot into an OpenCV image, plus a

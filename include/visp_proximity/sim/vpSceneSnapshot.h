@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSceneSnapshot.h
   \brief Plain geometric description of the simulated scene at one instant, in the robot base

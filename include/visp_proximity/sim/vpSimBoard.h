@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimBoard.h
   \brief The simulated target board as geometry (no Bullet): its pose, the paper's tilt

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimException.h
   \brief Exception thrown by the simulator library (visp_proximity::sim).

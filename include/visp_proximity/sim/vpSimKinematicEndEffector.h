@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimKinematicEndEffector.h
   \brief An ideal velocity-resolved end effector in front of the target board: the plant that

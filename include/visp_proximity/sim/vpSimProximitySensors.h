@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimProximitySensors.h
   \brief Ray-cast simulation of the proximity array mounted on the simulated Panda.

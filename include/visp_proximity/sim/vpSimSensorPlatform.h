@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSimSensorPlatform.h
   \brief What a simulated proximity array is mounted on: the simulated time, the pose of the

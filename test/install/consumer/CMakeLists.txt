@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # A user project: links the installed visp_proximity package, nothing from its source tree.
 cmake_minimum_required(VERSION 3.16)
 project(consumer LANGUAGES CXX)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // A user's servo step with the installed library: the paper's redundant array, perfect model;
 // then the simulated Panda used as a ViSP robot through vpRobot * (issue 17), checked against
 // vpPandaModel, with the installed model file found by vpPandaModel::loadDefault().

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # A user of the servo library alone: COMPONENTS proximity needs ViSP and Eigen, nothing of the
 # simulator (the test configures it with -DCMAKE_DISABLE_FIND_PACKAGE_OpenCV=ON and without
 # yaml-cpp: it must still configure, build and run).

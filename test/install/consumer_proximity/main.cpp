@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 // The servo library alone, from an installed prefix: one step of the new law on the paper's
 // minimal array, checked against e_dot = -lambda e (L_e v = -lambda e), and the installed version.h.
 #include <cmath>

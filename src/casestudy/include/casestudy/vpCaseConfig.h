@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpCaseConfig.h
   \brief Configuration of the case studies of Thomas & Chaumette, RA-L 2023, Section IV

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpCaseNormalEstimate.h
   \brief The estimated normal n^_T that the law uses, under the four readings of the paper's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpCasePlant.h
   \brief What the case-study closed loop drives: the simulated world that executes the commanded

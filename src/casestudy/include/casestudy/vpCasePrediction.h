@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpCasePrediction.h
   \brief The stability criterion predicted without simulation (Thomas & Chaumette, RA-L 2023,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpCaseRunner.h
   \brief One closed-loop case-study run (Section IV of Thomas & Chaumette, RA-L 2023): the

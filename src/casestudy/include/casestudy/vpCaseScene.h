@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpCaseScene.h
   \brief The physical set-up of the case study derived from a validated configuration: the Panda

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpClosedLoop.h
   \brief The case-study closed loop as one reusable step (Section IV of Thomas & Chaumette,

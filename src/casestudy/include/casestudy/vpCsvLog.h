@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpCsvLog.h
   \brief CSV writer of the case-study runs (the contract of the README, section "CSV output").

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpOutputFile.h
   \brief Result files that appear whole or not at all, and output folders that one process writes

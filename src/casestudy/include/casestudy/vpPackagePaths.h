@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpPackagePaths.h
   \brief Where the tools find the package's configuration and data: installed or in the source tree.

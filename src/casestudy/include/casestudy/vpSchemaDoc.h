@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSchemaDoc.h
   \brief The documentation generated from the schemas of the input files (src/common/vpYamlSchema.h):

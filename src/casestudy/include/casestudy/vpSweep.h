@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
 /*!
   \file vpSweep.h
   \brief Sweeps of the case study (issue 13): convergence domains and error budgets, by simulation
