@@ -47,26 +47,11 @@ constexpr double kPi = 3.14159265358979323846;
 // ------------------------------------------------------------------------------------------
 template <class F> E number(std::string p, vpYamlSchema::Range r, std::string unit, std::string doc, F ref)
 {
-  E e = E::make(std::move(p), Kind::number);
-  e.range = r;
-  e.unit = std::move(unit);
-  e.doc = std::move(doc);
-  e.set = [ref](vpCaseConfig &c, const Value &v, const Where &w) { ref(c, w) = v.x; };
-  return e;
+  return vpYamlSchema::numberEntry<vpCaseConfig>(std::move(p), r, std::move(unit), std::move(doc), ref);
 }
 template <class F> E numbers(std::string p, std::size_t n, vpYamlSchema::Range r, std::string unit, std::string doc, F ref)
 {
-  E e = E::make(std::move(p), Kind::numbers);
-  e.lo = e.hi = static_cast<long long>(n);
-  e.range = r;
-  e.unit = std::move(unit);
-  e.doc = std::move(doc);
-  e.set = [ref](vpCaseConfig &c, const Value &v, const Where &w) {
-    double *out = ref(c, w);
-    for (std::size_t i = 0; i < v.v.size(); ++i)
-      out[i] = v.v[i];
-  };
-  return e;
+  return vpYamlSchema::numbersEntry<vpCaseConfig>(std::move(p), n, r, std::move(unit), std::move(doc), ref);
 }
 template <class F> E integer(std::string p, long long lo, long long hi, std::string doc, F ref)
 {
@@ -77,12 +62,7 @@ template <class F> E integer(std::string p, long long lo, long long hi, std::str
   e.set = [ref](vpCaseConfig &c, const Value &v, const Where &w) { ref(c, w, v.i); };
   return e;
 }
-E mapOf(std::string p, std::string doc)
-{
-  E e = E::make(std::move(p), Kind::map);
-  e.doc = std::move(doc);
-  return e;
-}
+E mapOf(std::string p, std::string doc) { return vpYamlSchema::mapEntry<vpCaseConfig>(std::move(p), std::move(doc)); }
 
 #define VP_FIELD(expr) [](vpCaseConfig & c, const Where &) -> auto & { return c.expr; }
 

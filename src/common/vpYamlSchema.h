@@ -820,6 +820,40 @@ inline YAML::Node nodeAt(const YAML::Node &doc, const std::string &path)
   return n;
 }
 
+// Entry builders shared by the schemas of every input file: \p ref(doc, where) gives the field
+// (number: a double &; numbers: a double * to n values) that receives the value read.
+template <class T, class F>
+Entry<T> numberEntry(std::string path, Range r, std::string unit, std::string doc, F ref)
+{
+  Entry<T> e = Entry<T>::make(std::move(path), Kind::number);
+  e.range = r;
+  e.unit = std::move(unit);
+  e.doc = std::move(doc);
+  e.set = [ref](T &d, const Value &v, const Where &w) { ref(d, w) = v.x; };
+  return e;
+}
+template <class T, class F>
+Entry<T> numbersEntry(std::string path, std::size_t n, Range r, std::string unit, std::string doc, F ref)
+{
+  Entry<T> e = Entry<T>::make(std::move(path), Kind::numbers);
+  e.lo = e.hi = static_cast<long long>(n);
+  e.range = r;
+  e.unit = std::move(unit);
+  e.doc = std::move(doc);
+  e.set = [ref](T &d, const Value &v, const Where &w) {
+    double *out = ref(d, w);
+    for (std::size_t i = 0; i < v.v.size(); ++i)
+      out[i] = v.v[i];
+  };
+  return e;
+}
+template <class T> Entry<T> mapEntry(std::string path, std::string doc)
+{
+  Entry<T> e = Entry<T>::make(std::move(path), Kind::map);
+  e.doc = std::move(doc);
+  return e;
+}
+
 template <class T> class Schema
 {
 public:

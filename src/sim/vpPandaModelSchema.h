@@ -39,27 +39,12 @@ constexpr double kTurn = 6.283185307179586;  // 2 pi
 inline PE num(std::string path, vpYamlSchema::Range r, std::string unit, std::string doc,
               std::function<double &(vpPandaModelData &, const Where &)> ref)
 {
-  PE e = PE::make(std::move(path), Kind::number);
-  e.range = r;
-  e.unit = std::move(unit);
-  e.doc = std::move(doc);
-  e.set = [ref](vpPandaModelData &d, const Value &v, const Where &w) { ref(d, w) = v.x; };
-  return e;
+  return vpYamlSchema::numberEntry<vpPandaModelData>(std::move(path), r, std::move(unit), std::move(doc), ref);
 }
 inline PE nums(std::string path, std::size_t n, vpYamlSchema::Range r, std::string unit, std::string doc,
                std::function<double *(vpPandaModelData &, const Where &)> ref)
 {
-  PE e = PE::make(std::move(path), Kind::numbers);
-  e.lo = e.hi = static_cast<long long>(n);
-  e.range = r;
-  e.unit = std::move(unit);
-  e.doc = std::move(doc);
-  e.set = [ref](vpPandaModelData &d, const Value &v, const Where &w) {
-    double *out = ref(d, w);
-    for (std::size_t i = 0; i < v.v.size(); ++i)
-      out[i] = v.v[i];
-  };
-  return e;
+  return vpYamlSchema::numbersEntry<vpPandaModelData>(std::move(path), n, r, std::move(unit), std::move(doc), ref);
 }
 inline PE listOf(std::string path, long long lo, long long hi, std::string doc,
                  std::function<void(vpPandaModelData &, std::size_t)> resize = nullptr)
@@ -74,9 +59,7 @@ inline PE listOf(std::string path, long long lo, long long hi, std::string doc,
 }
 inline PE mapOf(std::string path, std::string doc)
 {
-  PE e = PE::make(std::move(path), Kind::map);
-  e.doc = std::move(doc);
-  return e;
+  return vpYamlSchema::mapEntry<vpPandaModelData>(std::move(path), std::move(doc));
 }
 
 inline void addDH(PandaSchema &s, const std::string &p, std::function<vpPandaDH &(vpPandaModelData &, const Where &)> dh)
