@@ -63,6 +63,19 @@ template <class F> E integer(std::string p, long long lo, long long hi, std::str
   return e;
 }
 E mapOf(std::string p, std::string doc) { return vpYamlSchema::mapEntry<vpCaseConfig>(std::move(p), std::move(doc)); }
+// An optional key naming one value of an enum: names[i] stands for values[i], names[0] is the default.
+template <class Enum, class F>
+E enumChoice(std::string p, std::vector<std::string> names, std::vector<Enum> values, std::string doc, F ref)
+{
+  E e = E::make(std::move(p), Kind::choice);
+  e.values = names;
+  e.doc = std::move(doc);
+  e.set = [names, values, ref](vpCaseConfig &c, const Value &v, const Where &w) {
+    ref(c, w) = values[static_cast<std::size_t>(std::find(names.begin(), names.end(), v.s) - names.begin())];
+  };
+  e.optional(names.front());
+  return e;
+}
 
 #define VP_FIELD(expr) [](vpCaseConfig & c, const Where &) -> auto & { return c.expr; }
 
@@ -456,38 +469,19 @@ CaseSchema makeSchema()
       .allowing("a multiple of robot.physics_dt_s");
   s.add(number("control.duration_s", openClosed(0.0, 3600.0), "s", "length of one run", VP_FIELD(control.duration_s)))
       .allowing(">= control.period_s");
-  {
-    E e = E::make("control.interaction", Kind::choice);
-    e.values = {"current", "desired"};
-    e.doc = "where L_e is evaluated (as vpServo's CURRENT / DESIRED)";
-    e.set = [](vpCaseConfig &c, const Value &v, const Where &) {
-      c.control.interaction = v.s == "current" ? vpCaseInteraction::current : vpCaseInteraction::desired;
-    };
-    e.optional("current");
-    s.add(e);
-  }
-  {
-    E e = E::make("control.command", Kind::choice);
-    e.values = {"twist", "joint_velocities"};
-    e.doc = "twist: the robot resolves the twist of F_E at every physics step (the paper's setting); "
-            "joint_velocities: the law computes q_dot from eJe (vpServo's EYEINHAND_L_cVe_eJe), held for one "
-            "period (bullet plant only)";
-    e.set = [](vpCaseConfig &c, const Value &v, const Where &) {
-      c.control.command = v.s == "twist" ? vpCaseCommand::twist : vpCaseCommand::joint_velocities;
-    };
-    e.optional("twist");
-    s.add(e);
-  }
-  {
-    E e = E::make("control.secondary_task", Kind::choice);
-    e.values = {"none", "joint_limits"};
-    e.doc = "joint_limits: ViSP's joint-limit avoidance projected in the null space of J = L_e eJe";
-    e.set = [](vpCaseConfig &c, const Value &v, const Where &) {
-      c.control.secondary_task = v.s == "none" ? vpCaseSecondaryTask::none : vpCaseSecondaryTask::joint_limits;
-    };
-    e.optional("none");
-    s.add(e);
-  }
+  s.add(enumChoice<vpCaseInteraction>("control.interaction", {"current", "desired"},
+                                      {vpCaseInteraction::current, vpCaseInteraction::desired},
+                                      "where L_e is evaluated (as vpServo's CURRENT / DESIRED)", VP_FIELD(control.interaction)));
+  s.add(enumChoice<vpCaseCommand>(
+      "control.command", {"twist", "joint_velocities"}, {vpCaseCommand::twist, vpCaseCommand::joint_velocities},
+      "twist: the robot resolves the twist of F_E at every physics step (the paper's setting); "
+      "joint_velocities: the law computes q_dot from eJe (vpServo's EYEINHAND_L_cVe_eJe), held for one "
+      "period (bullet plant only)",
+      VP_FIELD(control.command)));
+  s.add(enumChoice<vpCaseSecondaryTask>(
+      "control.secondary_task", {"none", "joint_limits"}, {vpCaseSecondaryTask::none, vpCaseSecondaryTask::joint_limits},
+      "joint_limits: ViSP's joint-limit avoidance projected in the null space of J = L_e eJe",
+      VP_FIELD(control.secondary_task)));
 
   s.add(mapOf("sensors", "the simulated readings"));
   s.add(number("sensors.noise_amplitude_m", closed(0.0, 0.1), "m", "uniform noise in [-a, a] on each measured reading",
@@ -567,17 +561,10 @@ CaseSchema makeSchema()
   s.add(integer("robot.solver_iterations", 1, 1000,
                 "iterations of the PGS solver Bullet falls back to when the direct MLCP solver fails on a step",
                 [](vpCaseConfig &c, const Where &, long long v) { c.robot.solver_iterations = static_cast<int>(v); }));
-  {
-    E e = E::make("robot.ik_seed", Kind::choice);
-    e.values = {"q0", "max_margin"};
-    e.doc = "initial joints: the IK solution from robot.q0_rad, or the one with the largest joint-limit margin "
-            "among those from q0 and 24 fixed seeds";
-    e.set = [](vpCaseConfig &c, const Value &v, const Where &) {
-      c.robot.ik_seed = v.s == "q0" ? vpCaseIkSeed::q0 : vpCaseIkSeed::max_margin;
-    };
-    e.optional("q0");
-    s.add(e);
-  }
+  s.add(enumChoice<vpCaseIkSeed>("robot.ik_seed", {"q0", "max_margin"}, {vpCaseIkSeed::q0, vpCaseIkSeed::max_margin},
+                                 "initial joints: the IK solution from robot.q0_rad, or the one with the largest "
+                                 "joint-limit margin among those from q0 and 24 fixed seeds",
+                                 VP_FIELD(robot.ik_seed)));
 
   s.add(mapOf("stop", "how a run is classified (on the noise-free task error)"));
   s.add(number("stop.convergence_threshold_m", openClosed(0.0, 1.0), "m", "converged when every |e_true_i| is below ...",
