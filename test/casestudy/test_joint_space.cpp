@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -156,6 +157,9 @@ TEST(IkSeedRule, MaxMarginReachesThePoseWithTheLargestMargin)
   EXPECT_LT(err.getTranslationVector().frobeniusNorm(), 1e-9);
   EXPECT_LT(vpColVector(vpThetaUVector(err.getRotationMatrix())).frobeniusNorm(), 1e-9);
   EXPECT_GE(margin(maxMargin.initialJoints(), qMin, qMax), margin(fromQ0.initialJoints(), qMin, qMax));
+  // The figures of the README ("the initial joints"): the margins of both rules at the paper's pose.
+  std::printf("joint-limit margin at the paper's initial pose: q0 rule %.4f, max_margin rule %.4f\n",
+              margin(fromQ0.initialJoints(), qMin, qMax), margin(maxMargin.initialJoints(), qMin, qMax));
 }
 
 // Poor seeds: joint 1 at 2.5 rad (limit 2.8973) leads q0's solution to a margin of 5.7 %; joint 7
@@ -173,4 +177,8 @@ TEST(IkSeedRule, PoorSeedsAreImprovedUpon)
   const std::string joint7 = "robot.q0_rad=[0, -0.3, 0, -2.2, 0, 2.0, 2.7]";
   EXPECT_THROW(vpCaseScene{paperConfig({joint7})}, vpConfigError);
   EXPECT_NO_THROW(vpCaseScene{paperConfig({joint7, "robot.ik_seed=max_margin"})});
+  // Where q0 reaches nothing, the rule's solution is the best of the 24 fixed seeds alone.
+  const vpCaseScene seedsOnly(paperConfig({joint7, "robot.ik_seed=max_margin"}));
+  std::printf("joint-limit margin: joint 1 at 2.5 rad, q0 rule %.4f, max_margin rule %.4f; best of the 24 fixed seeds "
+              "%.4f\n", mPoor, mRule, margin(seedsOnly.initialJoints(), qMin, qMax));
 }
