@@ -191,8 +191,9 @@ int main(int argc, char **argv)
   std::string printSchema;
   app.add_option("--print-schema", printSchema,
                  "print the reference generated from the input files' schemas and exit: config (the README's "
-                 "configuration table), panda (its robot data table) or dict (test/fuzz/config.dict)")
-      ->check(CLI::IsMember({"config", "panda", "dict"}));
+                 "configuration table), panda (its robot data table), sweep (its sweep file table), dict "
+                 "(test/fuzz/config.dict) or yaml (the configuration file -c with its key comments regenerated)")
+      ->check(CLI::IsMember({"config", "panda", "sweep", "dict", "yaml"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {
@@ -201,7 +202,16 @@ int main(int argc, char **argv)
   }
 
   if (!printSchema.empty()) {
-    std::cout << (printSchema == "dict" ? vpSchemaFuzzDictionary() : vpSchemaMarkdown(printSchema));
+    if (printSchema == "yaml") {
+      try {
+        std::cout << vpSchemaUpdateYamlFile(configPath);
+      } catch (const vpConfigError &e) {
+        std::cerr << "vpprox_case: " << e.what() << "\n";
+        return kExitBadInput;
+      }
+    } else {
+      std::cout << (printSchema == "dict" ? vpSchemaFuzzDictionary() : vpSchemaMarkdown(printSchema));
+    }
     return std::cout.flush() ? kExitOk : kExitWrite;
   }
   if (!all && (caseId == 0 || array.empty() || law.empty())) {

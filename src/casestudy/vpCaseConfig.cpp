@@ -158,19 +158,7 @@ void readOffsets(vpCaseConfig &cfg, const Value &v, const Where &w, bool perRing
   }
 }
 
-void readLaws(vpCaseConfig &cfg, const Value &v, const Where &w)
-{
-  const std::vector<std::string> lawNames = {"classical", "new"};
-  cfg.control.laws.clear();
-  const auto items = readList(w.R, v.node, w.path, 1, 2, "laws among classical, new");
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const std::string p = indexPath(w.path, i);
-    const vpCaseLaw law = readEnum(w.R, items[i], p, lawNames) == "classical" ? vpCaseLaw::classical : vpCaseLaw::newLaw;
-    if (std::find(cfg.control.laws.begin(), cfg.control.laws.end(), law) != cfg.control.laws.end())
-      w.R.fail(items[i], p, "value '" + items[i].Scalar() + "' is repeated; allowed: each law at most once");
-    cfg.control.laws.push_back(law);
-  }
-}
+void readLaws(vpCaseConfig &cfg, const Value &v, const Where &w) { cfg.control.laws = readLawList(w.R, v.node, w.path); }
 
 void readQ0(vpCaseConfig &cfg, const Value &v, const Where &)
 {
@@ -326,8 +314,7 @@ CaseSchema makeSchema()
     e.doc = "one array";
     e.set = [](vpCaseConfig &c, const Value &, const Where &w) {
       const std::string allowed = "an array name of 1 to 64 characters among a-z 0-9 _ -";
-      YAML::Node key(w.wild.back());
-      readString(w.R, key, w.path, allowed, 64, true);
+      readString(w.R, keyNodeOf(w.parent, w.wild.back()), w.path, allowed, 64, true);
       vpCaseArrayConfig a;
       a.name = w.wild.back();
       c.arrays.push_back(a);
@@ -876,6 +863,15 @@ void applyOverrides(vpCaseConfig &cfg, const std::vector<std::string> &assignmen
 std::string vpCaseConfigSchemaMarkdown() { return caseSchema().markdown(); }
 
 std::vector<std::string> vpCaseConfigFuzzWords() { return caseSchema().words(); }
+
+std::string vpCaseConfigUpdateComments(const std::string &text, const std::string &name)
+{
+  try {
+    return caseSchema().updateComments(text, name);
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
+  }
+}
 
 std::pair<long long, long long> vpCaseConfigIntegerRange(const std::string &path)
 {

@@ -3,11 +3,13 @@
 #include <casestudy/vpSchemaDoc.h>
 
 #include <casestudy/vpCaseConfig.h>
+#include <casestudy/vpSweep.h>
 
 #include <stdexcept>
 #include <vector>
 
 #include "../sim/vpPandaModelSchema.h"
+#include "vpYamlRead.h"
 
 std::string vpSchemaMarkdown(const std::string &which)
 {
@@ -15,7 +17,9 @@ std::string vpSchemaMarkdown(const std::string &which)
     return vpCaseConfigSchemaMarkdown();
   if (which == "panda")
     return vpPandaModelSchema::schema().markdown();
-  throw std::invalid_argument("no schema '" + which + "'; allowed: config, panda");
+  if (which == "sweep")
+    return vpSweepSchemaMarkdown();
+  throw std::invalid_argument("no schema '" + which + "'; allowed: config, panda, sweep");
 }
 
 std::string vpSchemaFuzzDictionary()
@@ -29,9 +33,7 @@ std::string vpSchemaFuzzDictionary()
   };
   for (const auto &w : vpPandaModelSchema::schema().words())
     add(w);
-  // The sweep files' keys and names (src/casestudy/vpSweep.cpp reads them with the same readers).
-  for (const char *w : {"sweep", "case", "arrays", "laws", "plant", "design", "points", "seed", "axes", "key", "values",
-                        "range", "linked", "factor", "start", "stop", "count", "grid", "random", "bullet", "kinematic"})
+  for (const auto &w : vpSweepFuzzWords())
     add(w);
   // Names used by config/paper.yaml and keys that --set addresses.
   for (const char *w : {"minimal", "redundant", "[id=", "franka_panda"})
@@ -58,4 +60,15 @@ std::string vpSchemaUpdateReadme(const std::string &readme, const std::string &w
   if (b == std::string::npos || e == std::string::npos || e < b)
     throw std::invalid_argument("README: no markers " + begin + " ... " + end);
   return readme.substr(0, b + begin.size()) + vpSchemaMarkdown(which) + readme.substr(e);
+}
+
+std::string vpSchemaUpdateYamlFile(const std::string &path)
+{
+  std::string text;
+  try {
+    text = vpYamlSchema::readTextFile(path);
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
+  }
+  return vpCaseConfigUpdateComments(text, path);
 }

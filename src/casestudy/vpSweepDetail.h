@@ -20,7 +20,6 @@ constexpr std::size_t kMaxAxes = 8;
 std::string num(double x);
 /*! A value of an axis: a scalar that fits in a CSV field. */
 bool csvSafe(const std::string &s);
-const std::vector<std::string> &lawNames();
 /*! The axis keys (its own and the linked ones) set to the value \p v, appended to \p ov. */
 void axisOverrides(const vpSweepAxis &axis, const std::string &v, std::vector<std::pair<std::string, std::string>> &ov);
 /*! \p cfg with the overrides \p ov added and the whole re-validated at once. */

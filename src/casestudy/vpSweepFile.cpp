@@ -32,12 +32,6 @@ bool csvSafe(const std::string &s)
   return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos;
 }
 
-const std::vector<std::string> &lawNames()
-{
-  static const std::vector<std::string> names{"classical", "new"};
-  return names;
-}
-
 // The axis keys (its own and the linked ones) set to the value \p v, appended to \p overrides.
 void axisOverrides(const vpSweepAxis &axis, const std::string &v, std::vector<std::pair<std::string, std::string>> &ov)
 {
@@ -70,222 +64,368 @@ std::vector<std::string> caseIds(const vpCaseConfig &cfg)
 namespace
 {
 using namespace vpSweepDetail;
+using vpYamlSchema::Kind;
+using vpYamlSchema::Value;
+using vpYamlSchema::Where;
 
-vpSweepAxis readAxis(const Reader &R, const YAML::Node &n, const std::string &path, vpSweepSpec::Design design,
-                     const vpCaseConfig &cfg)
+// What the walk of a sweep file fills: the spec, and per axis what its checks need once its keys
+// are read (the schema's `done` of sweep.axes).
+struct SweepLoad {
+  const vpCaseConfig *cfg{nullptr};
+  vpSweepSpec spec;
+  struct AxisRead {
+    bool hasValues{false};
+    bool hasRange{false};
+    YAML::Node first, last;  // the nodes of the first and last values, for the messages
+    std::string firstPath, lastPath;
+  };
+  std::vector<AxisRead> axes;
+};
+using E = vpYamlSchema::Entry<SweepLoad>;
+using SweepSchema = vpYamlSchema::Schema<SweepLoad>;
+
+vpSweepAxis &axisOf(SweepLoad &l, const Where &w) { return l.spec.axes.at(w.index(0)); }
+SweepLoad::AxisRead &axisReadOf(SweepLoad &l, const Where &w) { return l.axes.at(w.index(0)); }
+
+const char *const kKeyAllowed = "a configuration key as --set accepts it (e.g. cases[id=4].normal_error_deg), "
+                                "without space, comma or quote";
+
+E entry(std::string path, Kind k, std::string doc)
 {
-  vpSweepAxis axis;
-  MapView m(R, n, path, {"key", "values", "range", "linked"});
-  const std::string keyAllowed = "a configuration key as --set accepts it (e.g. cases[id=4].normal_error_deg)";
-  const YAML::Node keyNode = m.req("key", keyAllowed);
-  axis.key = readString(R, keyNode, m.child("key"), keyAllowed, 200, false);
-  if (!csvSafe(axis.key) || axis.key.find(' ') != std::string::npos)
-    R.fail(keyNode, m.child("key"), "value '" + printable(axis.key) + "' has a space, comma or quote; allowed: " + keyAllowed);
+  E e = E::make(std::move(path), k);
+  e.doc = std::move(doc);
+  return e;
+}
+E integer(std::string path, long long lo, long long hi, std::string doc)
+{
+  E e = entry(std::move(path), Kind::integer, std::move(doc));
+  e.lo = lo;
+  e.hi = hi;
+  return e;
+}
+E choice(std::string path, std::vector<std::string> values, std::string doc)
+{
+  E e = entry(std::move(path), Kind::choice, std::move(doc));
+  e.values = std::move(values);
+  return e;
+}
+// A configuration key (an axis' or a linked one): a text that fits in a CSV header.
+E configKey(std::string path, std::string doc, std::function<std::string &(SweepLoad &, const Where &)> ref)
+{
+  E e = entry(std::move(path), Kind::text, std::move(doc));
+  e.maxLen = 200;
+  e.allowedDoc = "without space, comma or quote; a key --set accepts (e.g. cases[id=4].normal_error_deg)";
+  e.set = [ref](SweepLoad &l, const Value &v, const Where &w) {
+    if (!csvSafe(v.s) || v.s.find(' ') != std::string::npos)
+      w.fail("value '" + printable(v.s) + "' has a space, comma or quote; allowed: " + kKeyAllowed);
+    ref(l, w) = v.s;
+  };
+  return e;
+}
 
-  const YAML::Node linked = m.get("linked");
-  if (linked.IsDefined()) {
-    const auto items = readList(R, linked, m.child("linked"), 1, 16, "keys {key, factor}");
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string lp = indexPath(m.child("linked"), i);
-      MapView lm(R, items[i], lp, {"key", "factor"});
-      vpSweepLinkedKey k;
-      const YAML::Node kn = lm.req("key", keyAllowed);
-      k.key = readString(R, kn, lm.child("key"), keyAllowed, 200, false);
-      if (!csvSafe(k.key) || k.key.find(' ') != std::string::npos)
-        R.fail(kn, lm.child("key"), "value '" + printable(k.key) + "' has a space, comma or quote; allowed: " + keyAllowed);
-      const YAML::Node fn = lm.get("factor");
-      if (fn.IsDefined()) k.factor = readNumber(R, fn, lm.child("factor"), closed(-1e6, 1e6));
-      axis.linked.push_back(k);
-    }
-  }
+// The values of an axis given as a list: numbers when the axis has linked keys, else any scalar
+// that fits in a CSV field (a number, a name, true).
+void readValues(SweepLoad &l, const Value &v, const Where &w)
+{
+  if (!v.present)
+    return;
+  vpSweepAxis &axis = axisOf(l, w);
+  SweepLoad::AxisRead &ar = axisReadOf(l, w);
   const bool numeric = !axis.linked.empty();
-
-  const YAML::Node values = m.get("values");
-  const YAML::Node range = m.get("range");
-  if (values.IsDefined() && range.IsDefined())
-    R.fail(m.keyNode("range"), m.child("range"), "given together with '" + m.child("values") + "'; allowed: one of the two");
-  if (!values.IsDefined() && !range.IsDefined())
-    R.fail(n, m.child("values"), "missing required key; allowed: values: [v1, v2, ...] or range: {start, stop, count}");
-  // The nodes of the first and last values, for the messages of the check below.
-  YAML::Node firstNode, lastNode;
-  std::string firstPath, lastPath;
-  if (values.IsDefined()) {
-    const auto items = readList(R, values, m.child("values"), 1, kMaxValues, "values (numbers or names)");
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string vp = indexPath(m.child("values"), i);
-      if (numeric) {
-        readNumber(R, items[i], vp, closed(-1e12, 1e12), " (an axis with linked keys is numeric)");
-        axis.values.push_back(items[i].Scalar());
-      } else {
-        if (!items[i].IsScalar() || items[i].Scalar().empty())
-          R.fail(items[i], vp, "expected a number or a name, got " + describe(items[i]) + "; allowed: a scalar value");
-        if (!csvSafe(items[i].Scalar()))
-          R.fail(items[i], vp, "value '" + printable(items[i].Scalar()) +
-                                   "' has a comma, quote or line break; allowed: a scalar value without them");
-        axis.values.push_back(items[i].Scalar());
-      }
-    }
-    firstNode = items.front();
-    lastNode = items.back();
-    firstPath = indexPath(m.child("values"), 0);
-    lastPath = indexPath(m.child("values"), items.size() - 1);
-  } else {
-    axis.isRange = true;
-    const std::string rp = m.child("range");
-    const bool grid = design == vpSweepSpec::Design::grid;
-    MapView rm(R, range, rp, {"start", "stop", "count"});  // count: grid only, refused below otherwise
-    axis.start = readNumber(R, rm.req("start", "a finite number"), rm.child("start"), closed(-1e12, 1e12));
-    axis.stop = readNumber(R, rm.req("stop", "a finite number"), rm.child("stop"), closed(-1e12, 1e12));
-    const YAML::Node cn = rm.get("count");
-    if (grid) {
-      const long long count = readInteger(R, rm.req("count", "an integer in [1, 100000]"), rm.child("count"), 1,
-                                          static_cast<long long>(kMaxValues));
-      if (count == 1 && axis.start != axis.stop)
-        R.fail(cn, rm.child("count"), "value 1 with start " + fmtNum(axis.start) + " != stop " + fmtNum(axis.stop) +
-                                          "; allowed: count >= 2, or start = stop");
-      // linspace, the end points exact
-      for (long long i = 0; i < count; ++i) {
-        const double x = i == count - 1 ? axis.stop
-                                        : axis.start + (axis.stop - axis.start) * static_cast<double>(i) /
-                                                           static_cast<double>(count - 1);
-        axis.values.push_back(num(x));
-      }
+  const auto items = readList(w.R, v.node, w.path, 1, kMaxValues, "values (numbers or names)");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string vp = indexPath(w.path, i);
+    if (numeric) {
+      readNumber(w.R, items[i], vp, closed(-1e12, 1e12), " (an axis with linked keys is numeric)");
     } else {
-      if (cn.IsDefined())
-        R.fail(rm.keyNode("count"), rm.child("count"),
-               "is used by the grid design only; allowed: range: {start, stop} with design: random (uniform in [start, stop])");
-      if (!(axis.start <= axis.stop))
-        R.fail(rm.keyNode("stop"), rm.child("stop"), "value " + fmtNum(axis.stop) + " is below start " +
-                                                         fmtNum(axis.start) + "; allowed: stop >= start");
-      axis.values = {num(axis.start), num(axis.stop)};
+      if (!items[i].IsScalar() || items[i].Scalar().empty())
+        w.R.fail(items[i], vp, "expected a number or a name, got " + describe(items[i]) + "; allowed: a scalar value");
+      if (!csvSafe(items[i].Scalar()))
+        w.R.fail(items[i], vp, "value '" + printable(items[i].Scalar()) +
+                                   "' has a comma, quote or line break; allowed: a scalar value without them");
     }
-    firstNode = rm.get("start");
-    lastNode = rm.get("stop");
-    firstPath = rm.child("start");
-    lastPath = rm.child("stop");
+    axis.values.push_back(items[i].Scalar());
+  }
+  ar.hasValues = true;
+  ar.first = items.front();
+  ar.last = items.back();
+  ar.firstPath = indexPath(w.path, 0);
+  ar.lastPath = indexPath(w.path, items.size() - 1);
+}
+
+// range.count, read after start and stop: the grid's linspace (end points exact); the random
+// design draws in [start, stop] and takes no count.
+void readCount(SweepLoad &l, const Value &v, const Where &w)
+{
+  vpSweepAxis &axis = axisOf(l, w);
+  SweepLoad::AxisRead &ar = axisReadOf(l, w);
+  const std::string rangePath = w.path.substr(0, w.path.rfind('.'));
+  axis.isRange = true;
+  axis.values.clear();
+  if (l.spec.design == vpSweepSpec::Design::grid) {
+    const std::string allowed = "an integer in [1, " + std::to_string(kMaxValues) + "]";
+    if (!v.present)
+      w.R.fail(w.parent, w.path, "missing required key for design: grid; allowed: " + allowed);
+    const long long count = readInteger(w.R, v.node, w.path, 1, static_cast<long long>(kMaxValues));
+    if (count == 1 && axis.start != axis.stop)
+      w.fail("value 1 with start " + fmtNum(axis.start) + " != stop " + fmtNum(axis.stop) +
+             "; allowed: count >= 2, or start = stop");
+    for (long long i = 0; i < count; ++i) {
+      const double x = i == count - 1 ? axis.stop
+                                      : axis.start + (axis.stop - axis.start) * static_cast<double>(i) /
+                                                         static_cast<double>(count - 1);
+      axis.values.push_back(num(x));
+    }
+  } else {
+    if (v.present)
+      w.R.fail(keyNodeOf(w.parent, "count"), w.path,
+               "is used by the grid design only; allowed: range: {start, stop} with design: random (uniform in [start, stop])");
+    if (!(axis.start <= axis.stop))
+      w.R.fail(keyNodeOf(w.parent, "stop"), rangePath + ".stop",
+               "value " + fmtNum(axis.stop) + " is below start " + fmtNum(axis.start) + "; allowed: stop >= start");
+    axis.values = {num(axis.start), num(axis.stop)};
+  }
+  ar.hasRange = true;
+  ar.first = w.parent["start"];
+  ar.last = w.parent["stop"];
+  ar.firstPath = rangePath + ".start";
+  ar.lastPath = rangePath + ".stop";
+}
+
+// One axis, once its keys are read: values or range (one of the two), its keys not set by another
+// axis, and its first and last values applied to a copy of the configuration (a bad key, or a
+// value out of its range, is refused before anything runs).
+void checkAxis(SweepLoad &l, const Where &w)
+{
+  const vpSweepAxis &axis = axisOf(l, w);
+  const SweepLoad::AxisRead &ar = axisReadOf(l, w);
+  if (ar.hasValues && ar.hasRange)
+    w.R.fail(keyNodeOf(w.node, "range"), w.path + ".range", "given together with '" + w.path +
+                                                                 ".values'; allowed: one of the two");
+  if (!ar.hasValues && !ar.hasRange)
+    w.R.fail(w.node, w.path + ".values", "missing required key; allowed: values: [v1, v2, ...] or range: {start, stop, count}");
+
+  std::vector<std::string> keys{axis.key};
+  for (const auto &k : axis.linked)
+    keys.push_back(k.key);
+  const std::size_t self = w.index(0);
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    std::string owner = std::count(keys.begin(), keys.end(), keys[k]) > 1 ? w.path : "";
+    for (std::size_t a = 0; a < self && owner.empty(); ++a) {
+      const vpSweepAxis &o = l.spec.axes[a];
+      bool sets = o.key == keys[k];
+      for (const auto &lk : o.linked)
+        sets = sets || lk.key == keys[k];
+      if (sets)
+        owner = indexPath("sweep.axes", a);
+    }
+    if (!owner.empty())
+      w.R.fail(w.node, w.path + (k == 0 ? ".key" : ".linked[" + std::to_string(k - 1) + "].key"),
+               "value '" + keys[k] + "' is repeated (also set by " + owner + "); allowed: each key in one axis only");
   }
 
-  // The key and its values, checked by the configuration itself: its first and last values
-  // applied to a copy (a bad key, or a value out of its range, is refused before anything runs).
   auto check = [&](const std::string &v, const YAML::Node &vn, const std::string &vpath) {
     std::vector<std::pair<std::string, std::string>> ov;
     axisOverrides(axis, v, ov);
     try {
-      withOverrides(cfg, ov);
+      withOverrides(*l.cfg, ov);
     } catch (const vpConfigError &e) {
-      R.fail(vn, path, "axis '" + axis.key + "' with its value " + printable(v) + " (" + vpath +
-                           ") is refused by the configuration: " + e.what());
+      w.R.fail(vn, w.path, "axis '" + axis.key + "' with its value " + printable(v) + " (" + vpath +
+                               ") is refused by the configuration: " + e.what());
     }
   };
-  check(axis.values.front(), firstNode, firstPath);
-  if (axis.values.size() > 1) check(axis.values.back(), lastNode, lastPath);
-  return axis;
+  check(axis.values.front(), ar.first, ar.firstPath);
+  if (axis.values.size() > 1)
+    check(axis.values.back(), ar.last, ar.lastPath);
 }
-}  // namespace
 
-namespace
+// The schema of a sweep file (config/sweeps/*.yaml), in the order its keys are read (the design
+// before the points and the ranges that depend on it; an axis' linked keys before its values).
+SweepSchema makeSchema()
 {
+  SweepSchema s;
+  s.fileDoc = "config/sweeps/*.yaml";
+  s.add(entry("sweep", Kind::map, "the sweep: the case it starts from, what runs at each point, the design, the axes"));
+  s.add(integer("sweep.case", 1, 1000, "the case every point starts from: the id of a case of the configuration (-c)"))
+      .allowing("the id of a case of the configuration")
+      .setter([](SweepLoad &l, const Value &v, const Where &w) {
+        const std::vector<std::string> ids = caseIds(*l.cfg);
+        if (std::find(ids.begin(), ids.end(), std::to_string(v.i)) == ids.end())
+          w.fail("value " + std::to_string(v.i) + " is not a case of " + l.cfg->source_name + "; allowed: one of " +
+                 joinList(ids));
+        l.spec.caseId = static_cast<int>(v.i);
+      });
+  {
+    E e = entry("sweep.arrays", Kind::custom, "the arrays run at each point");
+    e.required = false;
+    e.defaultDoc = "every array of the configuration";
+    e.allowedDoc = "a list of array names of the configuration, each at most once";
+    e.set = [](SweepLoad &l, const Value &v, const Where &w) {
+      std::vector<std::string> names;
+      for (const auto &a : l.cfg->arrays)
+        names.push_back(a.name);
+      if (!v.present) {
+        l.spec.arrays = names;
+        return;
+      }
+      const auto items = readList(w.R, v.node, w.path, 1, names.size(), "arrays of " + l.cfg->source_name);
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const std::string p = indexPath(w.path, i);
+        const std::string a = readEnum(w.R, items[i], p, names);
+        if (std::find(l.spec.arrays.begin(), l.spec.arrays.end(), a) != l.spec.arrays.end())
+          w.R.fail(items[i], p, "value '" + a + "' is repeated; allowed: each array at most once");
+        l.spec.arrays.push_back(a);
+      }
+    };
+    s.add(e);
+  }
+  {
+    E e = entry("sweep.laws", Kind::custom, "the laws run at each point");
+    e.required = false;
+    e.values = lawNames();
+    e.defaultDoc = "`control.laws` of the configuration";
+    e.allowedDoc = "1 or 2 of classical, new, no repeats";
+    e.set = [](SweepLoad &l, const Value &v, const Where &w) {
+      l.spec.laws = v.present ? readLawList(w.R, v.node, w.path) : l.cfg->control.laws;
+    };
+    s.add(e);
+  }
+  s.add(choice("sweep.plant", {"bullet", "kinematic"},
+               "bullet: the simulated Panda; kinematic: the ideal end effector (the law without the arm)"))
+      .setter([](SweepLoad &l, const Value &v, const Where &) {
+        l.spec.plant = v.s == "bullet" ? vpCasePlantKind::bullet : vpCasePlantKind::kinematic;
+      });
+  s.add(choice("sweep.design", {"grid", "random"},
+               "grid: every combination of the axes' values, row-major (the last axis fastest); random: points "
+               "drawn with the seed"))
+      .optional("grid")
+      .setter([](SweepLoad &l, const Value &v, const Where &) {
+        l.spec.design = v.s == "grid" ? vpSweepSpec::Design::grid : vpSweepSpec::Design::random;
+      });
+  {
+    E e = entry("sweep.points", Kind::custom, "the number of points of the random design");
+    e.required = false;
+    e.allowedDoc = "an integer in [1, " + std::to_string(kMaxPoints) + "]; required with design: random, refused with grid";
+    e.typeName = "integer";
+    e.set = [](SweepLoad &l, const Value &v, const Where &w) {
+      const std::string allowed = "an integer in [1, " + std::to_string(kMaxPoints) + "] (design: random)";
+      if (l.spec.design == vpSweepSpec::Design::random) {
+        if (!v.present)
+          w.R.fail(w.parent, w.path, "missing required key; allowed: " + allowed);
+        l.spec.randomPoints =
+            static_cast<std::size_t>(readInteger(w.R, v.node, w.path, 1, static_cast<long long>(kMaxPoints)));
+      } else if (v.present) {
+        w.R.fail(keyNodeOf(w.parent, "points"), w.path,
+                 "is used by the random design only; allowed: design: random with points: N, or no points with design: grid");
+      }
+    };
+    s.add(e);
+  }
+  s.add(integer("sweep.seed", 0, 9223372036854775807LL,
+                "seed of the random design and of every point's noise seed (a hash of the seed and the point index)"))
+      .optional("1")
+      .setter([](SweepLoad &l, const Value &v, const Where &) { l.spec.seed = static_cast<std::uint64_t>(v.i); });
+  {
+    E e = entry("sweep.axes", Kind::list,
+                "the axes: each sets a configuration key (and its linked keys) to one value per point");
+    e.lo = 1;
+    e.hi = static_cast<long long>(kMaxAxes);
+    e.set = [](SweepLoad &l, const Value &v, const Where &) {
+      l.spec.axes.resize(v.size);
+      l.axes.resize(v.size);
+    };
+    e.done = checkAxis;
+    e.doneDoc = "each axis has `values` or `range`, not both; each key is set by one axis only; every axis' "
+                "first and last values (with its linked keys) are accepted by the configuration, applied as "
+                "`--set` to the case's configuration";
+    s.add(e);
+  }
+  s.add(configKey("sweep.axes[].key", "the configuration key the axis sets",
+                  [](SweepLoad &l, const Where &w) -> std::string & { return axisOf(l, w).key; }));
+  {
+    E e = entry("sweep.axes[].linked", Kind::list, "keys set with the axis: key = factor x value (the axis is then numeric)");
+    e.lo = 1;
+    e.hi = 16;
+    e.required = false;
+    e.set = [](SweepLoad &l, const Value &v, const Where &w) { axisOf(l, w).linked.resize(v.size); };
+    s.add(e);
+  }
+  s.add(configKey("sweep.axes[].linked[].key", "a key set with the axis",
+                  [](SweepLoad &l, const Where &w) -> std::string & { return axisOf(l, w).linked.at(w.index(1)).key; }));
+  s.add(vpYamlSchema::numberEntry<SweepLoad>(
+            "sweep.axes[].linked[].factor", closed(-1e6, 1e6), "-", "the linked key's value is factor x the axis value",
+            [](SweepLoad &l, const Where &w) -> double & { return axisOf(l, w).linked.at(w.index(1)).factor; }))
+      .optional("1");
+  {
+    E e = entry("sweep.axes[].values", Kind::custom, "the axis' values (or range)");
+    e.required = false;
+    e.allowedDoc = "a list of 1 to " + std::to_string(kMaxValues) +
+                   " scalars without comma, quote or line break (numbers in [-1e12, 1e12] with linked keys); not with range";
+    e.set = readValues;
+    s.add(e);
+  }
+  {
+    E e = entry("sweep.axes[].range", Kind::map, "evenly spaced values (grid) or the interval drawn in (random)");
+    e.required = false;
+    s.add(e);
+  }
+  s.add(vpYamlSchema::numberEntry<SweepLoad>("sweep.axes[].range.start", closed(-1e12, 1e12), "-",
+                                             "with range (instead of values): the first value",
+                                             [](SweepLoad &l, const Where &w) -> double & { return axisOf(l, w).start; }));
+  s.add(vpYamlSchema::numberEntry<SweepLoad>("sweep.axes[].range.stop", closed(-1e12, 1e12), "-",
+                                             "with range: the last value (>= start for design: random)",
+                                             [](SweepLoad &l, const Where &w) -> double & { return axisOf(l, w).stop; }));
+  {
+    E e = entry("sweep.axes[].range.count", Kind::custom, "with range: the number of values, start and stop included");
+    e.required = false;
+    e.typeName = "integer";
+    e.allowedDoc = "an integer in [1, " + std::to_string(kMaxValues) +
+                   "] (1 only with start = stop); required with design: grid, refused with random";
+    e.set = readCount;
+    s.add(e);
+  }
+  s.rules.push_back(vpYamlSchema::Rule<SweepLoad>{
+      "a grid has at most " + std::to_string(kMaxPoints) + " points (the product of the axes' value counts)",
+      [](const Reader &R, const YAML::Node &doc, SweepLoad &l) {
+        if (l.spec.design != vpSweepSpec::Design::grid)
+          return;
+        double points = 1.0;
+        for (const auto &a : l.spec.axes)
+          points *= static_cast<double>(a.values.size());
+        if (points > static_cast<double>(kMaxPoints))
+          R.fail(vpYamlSchema::nodeAt(doc, "sweep.axes"), "sweep.axes",
+                 "the grid has " + fmtNum(points) + " points; allowed: at most " + std::to_string(kMaxPoints) +
+                     " (fewer values, or design: random)");
+      }});
+  return s;
+}
+
+const SweepSchema &sweepSchema()
+{
+  static const SweepSchema s = makeSchema();
+  return s;
+}
+
 vpSweepSpec loadSweepImpl(const std::string &text, const std::string &name, const vpCaseConfig &cfg)
 {
   const YAML::Node doc = parseYaml(text, name);
   const Reader R(name, {});
-  vpSweepSpec s;
-  s.source_name = name;
-  s.source_text = text;
+  SweepLoad l;
+  l.cfg = &cfg;
+  l.spec.source_name = name;
+  l.spec.source_text = text;
   try {
-    if (!doc.IsDefined() || doc.IsNull()) R.failFile("the file is empty; allowed: a map with the key sweep");
-    MapView root(R, doc, "", {"sweep"});
-    MapView m(R, root.req("sweep", "a map {case, arrays, laws, plant, design, points, seed, axes}"), "sweep",
-              {"case", "arrays", "laws", "plant", "design", "points", "seed", "axes"});
-
-    const std::vector<std::string> ids = caseIds(cfg);
-    const YAML::Node cn = m.req("case", "the id of a case of " + cfg.source_name + " (" + joinList(ids) + ")");
-    s.caseId = static_cast<int>(readInteger(R, cn, "sweep.case", 1, 1000));
-    if (std::find(ids.begin(), ids.end(), std::to_string(s.caseId)) == ids.end())
-      R.fail(cn, "sweep.case", "value " + std::to_string(s.caseId) + " is not a case of " + cfg.source_name +
-                                   "; allowed: one of " + joinList(ids));
-
-    std::vector<std::string> arrayNames;
-    for (const auto &a : cfg.arrays) arrayNames.push_back(a.name);
-    const YAML::Node an = m.get("arrays");
-    if (an.IsDefined()) {
-      const auto items = readList(R, an, "sweep.arrays", 1, arrayNames.size(), "arrays of " + cfg.source_name);
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const std::string p = indexPath("sweep.arrays", i);
-        const std::string v = readEnum(R, items[i], p, arrayNames);
-        if (std::find(s.arrays.begin(), s.arrays.end(), v) != s.arrays.end())
-          R.fail(items[i], p, "value '" + v + "' is repeated; allowed: each array at most once");
-        s.arrays.push_back(v);
-      }
-    } else {
-      s.arrays = arrayNames;
-    }
-
-    const YAML::Node ln = m.get("laws");
-    if (ln.IsDefined()) {
-      const auto items = readList(R, ln, "sweep.laws", 1, 2, "laws among classical, new");
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const std::string p = indexPath("sweep.laws", i);
-        const vpCaseLaw law = readEnum(R, items[i], p, lawNames()) == "classical" ? vpCaseLaw::classical : vpCaseLaw::newLaw;
-        if (std::find(s.laws.begin(), s.laws.end(), law) != s.laws.end())
-          R.fail(items[i], p, "value '" + items[i].Scalar() + "' is repeated; allowed: each law at most once");
-        s.laws.push_back(law);
-      }
-    } else {
-      s.laws = cfg.control.laws;
-    }
-
-    const std::vector<std::string> plants{"bullet", "kinematic"};
-    s.plant = readEnum(R, m.req("plant", "one of " + joinList(plants)), "sweep.plant", plants) == "bullet"
-                  ? vpCasePlantKind::bullet
-                  : vpCasePlantKind::kinematic;
-
-    const YAML::Node dn = m.get("design");
-    if (dn.IsDefined())
-      s.design = readEnum(R, dn, "sweep.design", {"grid", "random"}) == "grid" ? vpSweepSpec::Design::grid
-                                                                                : vpSweepSpec::Design::random;
-    const YAML::Node pn = m.get("points");
-    if (s.design == vpSweepSpec::Design::random) {
-      s.randomPoints = static_cast<std::size_t>(readInteger(
-          R, m.req("points", "an integer in [1, " + std::to_string(kMaxPoints) + "] (design: random)"), "sweep.points", 1,
-          static_cast<long long>(kMaxPoints)));
-    } else if (pn.IsDefined()) {
-      R.fail(m.keyNode("points"), "sweep.points",
-             "is used by the random design only; allowed: design: random with points: N, or no points with design: grid");
-    }
-    const YAML::Node sn = m.get("seed");
-    if (sn.IsDefined())
-      s.seed = static_cast<std::uint64_t>(readInteger(R, sn, "sweep.seed", 0, 9223372036854775807LL));
-
-    const auto axes = readList(R, m.req("axes", "a list of 1 to 8 axes {key, values | range, linked}"), "sweep.axes", 1,
-                               kMaxAxes, "axes {key, values | range, linked}");
-    std::map<std::string, std::string> owner;  // key -> the axis that sets it
-    double gridPoints = 1.0;
-    for (std::size_t i = 0; i < axes.size(); ++i) {
-      const std::string ap = indexPath("sweep.axes", i);
-      vpSweepAxis axis = readAxis(R, axes[i], ap, s.design, cfg);
-      std::vector<std::string> keys{axis.key};
-      for (const auto &k : axis.linked) keys.push_back(k.key);
-      for (std::size_t k = 0; k < keys.size(); ++k) {
-        const auto [it, fresh] = owner.emplace(keys[k], ap);
-        if (!fresh || std::count(keys.begin(), keys.end(), keys[k]) > 1)
-          R.fail(axes[i], ap + (k == 0 ? ".key" : ".linked[" + std::to_string(k - 1) + "].key"),
-                 "value '" + keys[k] + "' is repeated (also set by " + (fresh ? ap : it->second) +
-                     "); allowed: each key in one axis only");
-      }
-      gridPoints *= static_cast<double>(axis.values.size());
-      s.axes.push_back(std::move(axis));
-    }
-    if (s.design == vpSweepSpec::Design::grid && gridPoints > static_cast<double>(kMaxPoints))
-      R.fail(m.get("axes"), "sweep.axes", "the grid has " + fmtNum(gridPoints) + " points; allowed: at most " +
-                                              std::to_string(kMaxPoints) + " (fewer values, or design: random)");
+    sweepSchema().load(R, doc, l);
   } catch (const YAML::Exception &e) {
     throw vpConfigError(name + ": YAML error: " + e.msg);
   }
-  return s;
+  return l.spec;
 }
 
 }  // namespace
+
+std::string vpSweepSchemaMarkdown() { return sweepSchema().markdown(); }
+std::vector<std::string> vpSweepFuzzWords() { return sweepSchema().words(); }
 
 // The shared readers throw vpYamlSchema::Error: a vpConfigError here.
 vpSweepSpec loadSweepFromString(const std::string &text, const std::string &name, const vpCaseConfig &cfg)

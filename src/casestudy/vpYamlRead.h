@@ -12,7 +12,33 @@
 
 #include <casestudy/vpCaseConfig.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 namespace vpYamlRead
 {
 using namespace vpYamlSchema;
+
+/*! The names of the two laws, as the files write them. */
+inline const std::vector<std::string> &lawNames()
+{
+  static const std::vector<std::string> names{"classical", "new"};
+  return names;
+}
+
+/*! A list of 1 or 2 laws among classical, new, without repeats (control.laws, sweep.laws). */
+inline std::vector<vpCaseLaw> readLawList(const Reader &R, const YAML::Node &n, const std::string &path)
+{
+  std::vector<vpCaseLaw> laws;
+  const auto items = readList(R, n, path, 1, 2, "laws among classical, new");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string p = indexPath(path, i);
+    const vpCaseLaw law = readEnum(R, items[i], p, lawNames()) == "classical" ? vpCaseLaw::classical : vpCaseLaw::newLaw;
+    if (std::find(laws.begin(), laws.end(), law) != laws.end())
+      R.fail(items[i], p, "value '" + items[i].Scalar() + "' is repeated; allowed: each law at most once");
+    laws.push_back(law);
+  }
+  return laws;
+}
 }  // namespace vpYamlRead

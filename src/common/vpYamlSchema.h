@@ -688,10 +688,16 @@ template <class T> struct Entry {
   std::size_t maxLen{64};            //!< text, name
   bool required{true};
   std::string def;                   //!< default (YAML text) of an optional key; "" = none
+  std::string defaultDoc;            //!< the default in words, when it is not a YAML value (documentation)
   std::string unit;
   std::string doc;
   std::string allowedDoc;            //!< what is allowed, for custom, map and extra constraints
   std::function<void(T &, const Value &, const Where &)> set;
+  /*! Called once the keys below this entry are read: for a map after its keys, for a list after
+      each item's keys (the Where is then the item's). Checks across the keys of one map. */
+  std::function<void(T &, const Where &)> done;
+  std::string doneDoc;  //!< what `done` checks (documentation, with the cross-key rules)
+  std::string typeName; //!< the type in the documentation, when `kind` does not say it (custom)
 
   // Fluent construction: Entry<T>::num("control.lambda", openClosed(0, 1000)).unit("1/s")...
   static Entry make(std::string p, Kind k)
@@ -778,6 +784,8 @@ template <class T> struct Entry {
   }
   std::string typeText() const
   {
+    if (!typeName.empty())
+      return typeName;
     switch (kind) {
     case Kind::map: return "map";
     case Kind::names: return "map of names";
@@ -800,6 +808,17 @@ template <class T> struct Rule {
   std::string doc;
   std::function<void(const Reader &, const YAML::Node &doc, T &)> check;
 };
+
+/*! The node of the key \p key in the map \p map (its line, for a message about the key itself),
+    or \p map when it has no such key. */
+inline YAML::Node keyNodeOf(const YAML::Node &map, const std::string &key)
+{
+  if (map.IsMap())
+    for (auto it = map.begin(); it != map.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key)
+        return it->first;
+  return map;
+}
 
 /*! The YAML node at a dotted path without indices (for the line of a cross-key message). */
 inline YAML::Node nodeAt(const YAML::Node &doc, const std::string &path)
@@ -893,16 +912,81 @@ public:
     for (const auto &e : entries) {
       if (e.kind == Kind::map)
         continue;
-      std::string d = e.required ? "required" : (e.def.empty() ? "(none)" : "`" + e.def + "`");
+      std::string d = e.required             ? "required"
+                       : !e.defaultDoc.empty() ? e.defaultDoc
+                       : e.def.empty()         ? "(none)"
+                                               : "`" + e.def + "`";
       s += "| `" + displayPath(e.path) + "` | " + e.typeText() + " | " + escape(e.allowedText()) + " | " + d + " | " +
            (e.unit.empty() ? "-" : e.unit) + " | " + escape(e.doc) + " |\n";
     }
-    if (!rules.empty()) {
+    const std::vector<std::string> checks = crossKeyChecks();
+    if (!checks.empty()) {
       s += "\nChecked across keys, after each key's own type and range:\n\n";
-      for (const auto &r : rules)
-        s += "- " + r.doc + "\n";
+      for (const auto &c : checks)
+        s += "- " + c + "\n";
     }
     return s;
+  }
+
+  /*! The comment block of the keys under the top-level key \p section, written in the YAML file
+      itself above that section: one key a paragraph, `#   key: type, allowed; unit; default. doc`,
+      wrapped at \p width columns (the file's comments then say what the loader checks). */
+  std::string yamlComments(const std::string &section, std::size_t width = 100) const
+  {
+    std::string out;
+    for (const auto &e : entries) {
+      // `control.lambda` is listed as `lambda`; a list's entries (`cases[].id`) as `id`.
+      std::size_t skip = 0;
+      if (e.path.compare(0, section.size() + 1, section + ".") == 0)
+        skip = section.size() + 1;
+      else if (e.path.compare(0, section.size() + 3, section + "[].") == 0)
+        skip = section.size() + 3;
+      if (e.kind == Kind::map || skip == 0)
+        continue;
+      std::string d = e.required ? "required" : !e.defaultDoc.empty() ? "default: " + e.defaultDoc
+                                              : e.def.empty()          ? "optional"
+                                                                       : "default " + e.def;
+      const std::string allowed = e.allowedText(), type = e.typeText();
+      const std::size_t said = allowed.find(type);  // "an integer in ...", "3 numbers in ..."
+      std::string text = displayPath(e.path.substr(skip)) + ": " +
+                         (said != std::string::npos && said < 12 ? "" : type + ", ") + allowed + "; " +
+                         (e.unit.empty() || e.unit == "-" ? "" : e.unit + "; ") + d + ". " + e.doc;
+      out += wrapComment(plain(text), "#   ", "#       ", width);
+    }
+    return out;
+  }
+  /*! The cross-key rules as a comment block (see yamlComments). */
+  std::string yamlRules(std::size_t width = 100) const
+  {
+    std::string out;
+    for (const auto &c : crossKeyChecks())
+      out += wrapComment(plain(c), "#   - ", "#     ", width);
+    return out;
+  }
+
+  /*! \p text (the YAML file \p name) with the lines between `# schema:<section> begin` and
+      `# schema:<section> end` replaced by yamlComments(section), for every top-level key of the
+      schema, and those between `# schema:rules begin` and `# schema:rules end` by yamlRules().
+      \throw Error naming the marker when one is missing. */
+  std::string updateComments(const std::string &text, const std::string &name) const
+  {
+    std::vector<std::string> blocks;
+    for (const auto &e : entries)
+      if (e.path.find('.') == std::string::npos && e.path.find('[') == std::string::npos)
+        blocks.push_back(e.path);
+    if (!crossKeyChecks().empty())
+      blocks.push_back("rules");
+    std::string out = text;
+    for (const auto &b : blocks) {
+      const std::string begin = "# schema:" + b + " begin\n", end = "# schema:" + b + " end\n";
+      const std::size_t p = out.find(begin);
+      const std::size_t q = p == std::string::npos ? p : out.find(end, p);
+      if (q == std::string::npos)
+        throw Error(name + ": no comment markers '" + begin.substr(0, begin.size() - 1) + "' ... '" +
+                    end.substr(0, end.size() - 1) + "' (the keys of " + b + " generated from the schema go there)");
+      out = out.substr(0, p + begin.size()) + (b == "rules" ? yamlRules() : yamlComments(b)) + out.substr(q);
+    }
+    return out;
   }
 
   /*! The key names and choice values, one `"word"` a line (libFuzzer dictionary entries). */
@@ -925,6 +1009,50 @@ public:
   }
 
 private:
+  // What is checked across keys: the entries' `done` checks (in table order), then the rules.
+  std::vector<std::string> crossKeyChecks() const
+  {
+    std::vector<std::string> c;
+    for (const auto &e : entries)
+      if (!e.doneDoc.empty())
+        c.push_back(e.doneDoc);
+    for (const auto &r : rules)
+      c.push_back(r.doc);
+    return c;
+  }
+  // Markdown backticks dropped (a YAML comment is plain text).
+  static std::string plain(const std::string &s)
+  {
+    std::string o;
+    for (char c : s)
+      if (c != '`')
+        o += c;
+    return o;
+  }
+  // \p text as comment lines of at most \p width columns: \p first on the first line, \p next on
+  // the others (a word longer than a line gets a line of its own).
+  static std::string wrapComment(const std::string &text, const std::string &first, const std::string &next,
+                                 std::size_t width)
+  {
+    std::string out, line = first;
+    bool empty = true;
+    std::size_t b = 0;
+    while (b < text.size()) {
+      const std::size_t e = std::min(text.find(' ', b), text.size());
+      const std::string word = text.substr(b, e - b);
+      b = e + 1;
+      if (word.empty())
+        continue;
+      if (!empty && line.size() + 1 + word.size() > width) {
+        out += line + "\n";
+        line = next;
+        empty = true;
+      }
+      line += (empty ? "" : " ") + word;
+      empty = false;
+    }
+    return out + line + "\n";
+  }
   static std::string escape(const std::string &s)
   {
     std::string o;
@@ -938,11 +1066,12 @@ private:
   }
   static std::string displayPath(const std::string &p)
   {
-    // `cases[].id` reads `cases[i].id`
+    // `cases[].id` reads `cases[i].id`, `axes[].linked[].key` reads `axes[i].linked[j].key`
     std::string o;
+    char index = 'i';
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.compare(i, 2, "[]") == 0) {
-        o += "[i]";
+        o += std::string("[") + index++ + "]";
         ++i;
       } else {
         o += p[i];
@@ -1019,6 +1148,8 @@ private:
     case Kind::map:
       store();
       walkMap(R, n, e.path, path, wild, target);
+      if (e.done)
+        e.done(target, w);
       return;
     case Kind::list: {
       const auto items = readList(R, n, path, static_cast<std::size_t>(e.lo), static_cast<std::size_t>(e.hi), e.doc);
@@ -1028,6 +1159,8 @@ private:
         auto wi = wild;
         wi.push_back(std::to_string(i));
         walkMap(R, items[i], e.path + "[]", indexPath(path, i), wi, target);
+        if (e.done)
+          e.done(target, Where{R, items[i], indexPath(path, i), n, wi});
       }
       return;
     }

@@ -90,6 +90,16 @@ TEST(InputSchemaConfig, QuotedNumbersAreRefusedWithKeyAndLine)
   EXPECT_TRUE(contains(overrideError({"control.lambda=\"0.8\""}), "quoted"));
 }
 
+// An array name that is not a valid name was refused without the line it is on.
+TEST(InputSchemaConfig, InvalidArrayNameIsReportedOnItsLine)
+{
+  const std::string t = edited(readBytes(kPaperPath), "  redundant:\n", "  Redundant:\n");
+  const std::string msg = configError(t);
+  EXPECT_TRUE(contains(msg, "cfg.yaml:" + std::to_string(lineOf(t, "  Redundant:")) + ": key 'arrays.Redundant'"))
+      << msg;
+  EXPECT_TRUE(contains(msg, "a-z 0-9 _ -")) << msg;
+}
+
 // Why 4: 1e-400 was called an overflow.
 TEST(InputSchemaConfig, UnderflowIsReportedAsUnderflow)
 {
@@ -321,13 +331,38 @@ TEST(InputSchemaCli, BadInputFilesExit2AndWriteNothing)
 TEST(InputSchemaDocs, ReadmeTablesAndFuzzDictionaryAreTheGeneratedOnes)
 {
   const std::string readme = readBytes(std::string(VPPROX_SOURCE_DIR) + "/README.md");
-  for (const char *which : {"config", "panda"})
+  for (const char *which : {"config", "panda", "sweep"})
     EXPECT_EQ(vpSchemaUpdateReadme(readme, which), readme)
         << "README.md's " << which << " table differs from the schema: regenerate it with build/apps/vpprox_case "
         << "--print-schema " << which;
   EXPECT_EQ(readBytes(std::string(VPPROX_SOURCE_DIR) + "/test/fuzz/config.dict"), vpSchemaFuzzDictionary())
       << "regenerate: build/apps/vpprox_case --print-schema dict > test/fuzz/config.dict";
   // Every entry is documented.
-  for (const char *which : {"config", "panda"})
+  for (const char *which : {"config", "panda", "sweep"})
     EXPECT_FALSE(contains(vpSchemaMarkdown(which), "|  |")) << which << ": an entry without a doc";
+}
+
+// The comments of config/paper.yaml that say what each key accepts are generated from the schema:
+// written by hand, they had drifted from the loader (noise_amplitude_m "a >= 0" where [0, 0.1] is
+// allowed; control.command, control.secondary_task and robot.ik_seed not mentioned).
+TEST(InputSchemaDocs, PaperYamlKeyCommentsAreTheGeneratedOnes)
+{
+  const std::string paper = readBytes(kPaperPath);
+  EXPECT_EQ(vpSchemaUpdateYamlFile(kPaperPath), paper)
+      << "regenerate: build/apps/vpprox_case --print-schema yaml > x && mv x config/paper.yaml";
+  for (const char *b : {"rules", "arrays", "cases", "control", "sensors", "desired", "initial", "scene", "robot", "stop",
+                        "output"})
+    EXPECT_TRUE(contains(paper, std::string("# schema:") + b + " begin\n")) << b;
+  // A stale block is rewritten; the rest of the file (values, hand-written comments) is kept.
+  const std::string stale = edited(paper, "#   lambda: number, in (0, 1000]", "#   lambda: number, in (0, 10]");
+  EXPECT_EQ(vpCaseConfigUpdateComments(stale, "cfg.yaml"), paper);
+  EXPECT_TRUE(contains(vpCaseConfigUpdateComments(edited(paper, "  lambda: 0.8", "  lambda: 0.5"), "cfg.yaml"),
+                       "  lambda: 0.5"));
+  // A section without its block is named.
+  try {
+    vpCaseConfigUpdateComments(edited(paper, "# schema:stop end\n", ""), "cfg.yaml");
+    ADD_FAILURE() << "a missing marker accepted";
+  } catch (const vpConfigError &e) {
+    EXPECT_TRUE(contains(e.what(), "cfg.yaml: no comment markers '# schema:stop begin'")) << e.what();
+  }
 }

@@ -218,6 +218,11 @@ void applyOverrides(vpCaseConfig &cfg, const std::vector<std::string> &assignmen
 std::string vpCaseConfigSchemaMarkdown();
 /*! The key names and value names of the schema (the fuzz dictionary's entries). */
 std::vector<std::string> vpCaseConfigFuzzWords();
+/*! The configuration text \p text (file \p name) with its comment blocks generated from the schema
+    (`# schema:<section> begin` ... `# schema:<section> end`, one per top-level key, and
+    `# schema:rules` for the cross-key rules) regenerated. \throw vpConfigError when a block's
+    markers are missing. */
+std::string vpCaseConfigUpdateComments(const std::string &text, const std::string &name);
 /*! [lo, hi] of the integer key \p path of the schema (e.g. "cases[].id"), for the command lines. */
 std::pair<long long, long long> vpCaseConfigIntegerRange(const std::string &path);
 

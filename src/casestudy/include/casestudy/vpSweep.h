@@ -88,6 +88,11 @@ struct vpSweepSpec {
 vpSweepSpec loadSweep(const std::string &path, const vpCaseConfig &cfg);
 /*! Same from a text; \p name is used in the messages in place of a file name. */
 vpSweepSpec loadSweepFromString(const std::string &text, const std::string &name, const vpCaseConfig &cfg);
+/*! The sweep file reference generated from its schema (the table of README.md between the markers
+    `<!-- schema:sweep begin -->` and `<!-- schema:sweep end -->`). */
+std::string vpSweepSchemaMarkdown();
+/*! The key names and value names of the sweep file's schema (fuzz dictionary entries). */
+std::vector<std::string> vpSweepFuzzWords();
 
 /*! The noise seed (sensors.seed) of point \p p: a fixed hash of (sweep seed, point index)
     (splitmix64 twice, the high 32 bits), so that results never depend on the order of execution. */
