@@ -20,6 +20,7 @@
 #include <casestudy/vpCaseRunner.h>
 #include <casestudy/vpCaseScene.h>
 
+#include "vpBenchCaseConfig.h"
 #include "vpBenchMujoco.h"
 #include "vpBenchMujocoLoop.h"
 
@@ -30,11 +31,7 @@ const vpPandaModel &model()
   static const vpPandaModel m = vpPandaModel::load(std::string(VPPROX_DATA_DIR) + "/panda.yaml");
   return m;
 }
-const vpCaseConfig &paperConfig()
-{
-  static const vpCaseConfig c = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
-  return c;
-}
+using vpprox_bench::paperConfig;
 vpColVector randomJoints(std::mt19937 &rng)
 {
   vpColVector q(7);

@@ -27,19 +27,17 @@
 #include <casestudy/vpCaseScene.h>
 
 #include "vpBenchBareBullet.h"
+#include "vpBenchCaseConfig.h"
 #include "vpBenchMujoco.h"
 #include "vpBenchMujocoLoop.h"
 
 namespace
 {
+using vpprox_bench::paperConfig;
+using vpprox_bench::setupConfig;
 constexpr int kFlipEvery = 400;  // steps between reversals of the test motion (as vpprox_bench)
 const double kQdot[7] = {0.10, -0.08, 0.06, 0.10, -0.12, 0.10, 0.15};
 
-const vpCaseConfig &paperConfig()
-{
-  static const vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
-  return cfg;
-}
 // The scene of case I: model, mount, board, initial joints (inverse kinematics), sensors.
 const vpCaseScene &scene()
 {
@@ -181,16 +179,6 @@ BENCHMARK(BM_RunCaseI_MuJoCo)->Unit(benchmark::kMillisecond)->Iterations(2);
 // control period, the safe stop: 20 physics steps), as vpprox_bench's BM_RunCaseSetup: scene,
 // inverse kinematics of the initial pose, the engine's world (Bullet's; MuJoCo's MJCF written,
 // parsed and compiled), sensors, CSV header. BM_RunCaseI_* minus this is the loop alone.
-const vpCaseConfig &setupConfig()
-{
-  static const vpCaseConfig cfg = [] {
-    vpCaseConfig c = paperConfig();
-    c.control.duration_s = c.control.period_s;
-    c.stop.convergence_hold_s = c.control.period_s;
-    return c;
-  }();
-  return cfg;
-}
 void BM_RunCaseISetup_Bullet(benchmark::State &state)
 {
   vpRunSpec spec;

@@ -39,11 +39,14 @@
 #endif
 
 #include "vpBenchBareBullet.h"
+#include "vpBenchCaseConfig.h"
 #include "vpBenchControl.h"
 
 
 namespace
 {
+using vpprox_bench::paperConfig;
+using vpprox_bench::setupConfig;
 constexpr int kPhysicsPerControl = 10;  // 1 kHz physics, 100 Hz control (config/paper.yaml)
 constexpr int kFlipEvery = 400;         // steps between reversals of the test motions (stays in the workspace)
 
@@ -381,11 +384,6 @@ BENCHMARK(BM_ClosedLoop10s)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmar
 // The real runner on the paper's configuration (config/paper.yaml, its scene: board at 0.85 m,
 // tilted 30 deg), CSV to /dev/null. Arg: case id; minimal array, classical law.
 // Counter simulated_s: simulated time of the run, for the real-time factor.
-const vpCaseConfig &paperConfig()
-{
-  static const vpCaseConfig cfg = loadCaseConfig(std::string(VPPROX_CONFIG_DIR) + "/paper.yaml");
-  return cfg;
-}
 // The runs measured: minimal array, classical law, CSV to /dev/null (written, as by the app).
 vpRunSpec benchSpec(int caseId)
 {
@@ -422,16 +420,6 @@ BENCHMARK(BM_RunCase)->ArgName("case")->Arg(1)->Arg(4)->Unit(benchmark::kMillise
 // The set-up of one run (scene, initial-pose IK, Bullet world, sensors, first scan, CSV header)
 // with the shortest loop the configuration allows: two control rows, one control period and the
 // safe stop (counter physics_steps). BM_RunCase minus this is its loop alone.
-const vpCaseConfig &setupConfig()
-{
-  static const vpCaseConfig cfg = [] {
-    vpCaseConfig c = paperConfig();
-    c.control.duration_s = c.control.period_s;
-    c.stop.convergence_hold_s = c.control.period_s;
-    return c;
-  }();
-  return cfg;
-}
 void BM_RunCaseSetup(benchmark::State &state)
 {
   const vpRunSpec spec = benchSpec(1);

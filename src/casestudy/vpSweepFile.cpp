@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // The sweep file (config/sweeps/*.yaml): its loader and the helpers the sweep shares with it.
-// Read with the project's schema machinery (src/common/vpYamlSchema.h, through vpYamlRead.h):
-// bounded reads, unknown and duplicate keys, quoted numbers, ranges, line numbers. Kept apart from
+// Read through its schema table (makeSchema below) with the project's schema machinery
+// (src/common/vpYamlSchema.h, through vpYamlRead.h): bounded reads, unknown and duplicate keys,
+// quoted numbers, ranges, line numbers; the README's sweep table is generated from the same table. Kept apart from
 // the runs (vpSweep.cpp) so that the fuzzer links it with the configuration loader only.
 #include <casestudy/vpSweep.h>
 

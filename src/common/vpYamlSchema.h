@@ -3,7 +3,7 @@
   \file vpYamlSchema.h
   \brief Internal, header-only (not installed, not in include/): the strict YAML reading and the
   schema machinery shared by every input file of the project: the case-study configuration
-  (config/paper.yaml, src/casestudy/vpCaseConfig.cpp), the sweep files (src/casestudy/vpSweep.cpp)
+  (config/paper.yaml, src/casestudy/vpCaseConfig.cpp), the sweep files (config/sweeps/, src/casestudy/vpSweepFile.cpp)
   and the robot data file (data/panda.yaml, src/sim/vpPandaModel.cpp).
 
   Header-only on purpose: the simulation library (public) and the case-study library (internal)
@@ -17,7 +17,8 @@
   default, unit and a one-line doc, and the setter that stores the value. vpYamlSchema::Schema
   walks a document with it (unknown keys with the closest allowed one, missing required keys,
   types and ranges, defaults), then checks its cross-key rules; the same table prints the
-  documentation (markdown) and the fuzz dictionary.
+  documentation (the README's markdown tables and the key comments of a YAML file) and the fuzz
+  dictionary.
 */
 #pragma once
 
