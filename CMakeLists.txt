@@ -35,7 +35,9 @@ option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
 set(VPPROX_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 
 if(VPPROX_SANITIZE)
-  add_compile_options(-fsanitize=${VPPROX_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -g1 (line tables: a report still names file and line) after the build type's -g: full debug
+  # info of the instrumented code is most of the sanitizer build's compile time.
+  add_compile_options(-fsanitize=${VPPROX_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g1)
   add_link_options(-fsanitize=${VPPROX_SANITIZE})
 endif()
 
