@@ -11,8 +11,8 @@
 #
 # The key lists between "# schema:... begin" and "# schema:... end" are generated from the
 # loader's schema (type, allowed values, unit, default, meaning), so they say exactly what is
-# checked: build/apps/vpprox_case --print-schema yaml > x && mv x config/paper.yaml regenerates
-# them, and a test fails when they differ. The comments around them say why each value is chosen.
+# checked: scripts/update_schema_docs.sh regenerates them (with the README's tables), and a
+# test fails when they differ. The comments around them say why each value is chosen.
 #
 # These values are fixed across cases: none of them is tuned so that a case shows what the paper
 # shows.

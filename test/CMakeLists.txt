@@ -21,6 +21,10 @@ add_subdirectory(sim)
 add_subdirectory(casestudy)
 # The SPDX line of the LICENSE in every source file (issue 19).
 add_test(NAME spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_spdx.sh ${PROJECT_SOURCE_DIR})
+# scripts/update_schema_docs.sh regenerates the schema-generated texts (README tables, fuzz
+# dictionary, paper.yaml's key comments) on a copy: unchanged when current, rewritten when stale.
+add_test(NAME update_schema_docs COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_update_schema_docs.sh
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_subdirectory(install)
 if(VPPROX_BUILD_FUZZ)
   add_subdirectory(fuzz)

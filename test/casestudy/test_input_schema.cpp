@@ -333,10 +333,9 @@ TEST(InputSchemaDocs, ReadmeTablesAndFuzzDictionaryAreTheGeneratedOnes)
   const std::string readme = readBytes(std::string(VPPROX_SOURCE_DIR) + "/README.md");
   for (const char *which : {"config", "panda", "sweep"})
     EXPECT_EQ(vpSchemaUpdateReadme(readme, which), readme)
-        << "README.md's " << which << " table differs from the schema: regenerate it with build/apps/vpprox_case "
-        << "--print-schema " << which;
+        << "README.md's " << which << " table differs from the schema: regenerate it with scripts/update_schema_docs.sh";
   EXPECT_EQ(readBytes(std::string(VPPROX_SOURCE_DIR) + "/test/fuzz/config.dict"), vpSchemaFuzzDictionary())
-      << "regenerate: build/apps/vpprox_case --print-schema dict > test/fuzz/config.dict";
+      << "regenerate: scripts/update_schema_docs.sh";
   // Every entry is documented.
   for (const char *which : {"config", "panda", "sweep"})
     EXPECT_FALSE(contains(vpSchemaMarkdown(which), "|  |")) << which << ": an entry without a doc";
@@ -349,7 +348,7 @@ TEST(InputSchemaDocs, PaperYamlKeyCommentsAreTheGeneratedOnes)
 {
   const std::string paper = readBytes(kPaperPath);
   EXPECT_EQ(vpSchemaUpdateYamlFile(kPaperPath), paper)
-      << "regenerate: build/apps/vpprox_case --print-schema yaml > x && mv x config/paper.yaml";
+      << "regenerate: scripts/update_schema_docs.sh";
   for (const char *b : {"rules", "arrays", "cases", "control", "sensors", "desired", "initial", "scene", "robot", "stop",
                         "output"})
     EXPECT_TRUE(contains(paper, std::string("# schema:") + b + " begin\n")) << b;
