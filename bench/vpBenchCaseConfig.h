@@ -3,13 +3,14 @@
   \file vpBenchCaseConfig.h
   \brief The case-study configurations the benchmark binaries run (vpprox_bench's simulator
   benchmarks and vpprox_bench_peer): config/paper.yaml, and the same with the shortest loop it
-  allows, for timing a run's set-up alone.
+  allows, for timing a run's set-up alone; and the run they time.
 */
 #pragma once
 
 #include <string>
 
 #include <casestudy/vpCaseConfig.h>
+#include <casestudy/vpCaseRunner.h>
 
 namespace vpprox_bench
 {
@@ -32,5 +33,17 @@ inline const vpCaseConfig &setupConfig()
     return c;
   }();
   return cfg;
+}
+
+/*! The run every benchmark times: case \p caseId, minimal array, classical law, its CSV written to
+    /dev/null (written, as by the app). */
+inline vpRunSpec benchSpec(int caseId)
+{
+  vpRunSpec spec;
+  spec.caseId = caseId;
+  spec.array = "minimal";
+  spec.law = vpCaseLaw::classical;
+  spec.csvPath = "/dev/null";
+  return spec;
 }
 }  // namespace vpprox_bench

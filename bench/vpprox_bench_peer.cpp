@@ -35,6 +35,7 @@ namespace
 {
 using vpprox_bench::paperConfig;
 using vpprox_bench::setupConfig;
+using vpprox_bench::benchSpec;
 constexpr int kFlipEvery = 400;  // steps between reversals of the test motion (as vpprox_bench)
 const double kQdot[7] = {0.10, -0.08, 0.06, 0.10, -0.12, 0.10, 0.15};
 
@@ -143,11 +144,7 @@ BENCHMARK(BM_SensorStep_MuJoCo)->Unit(benchmark::kMicrosecond);
 // ---------------------------------------------------------------- one closed-loop run of case I
 void BM_RunCaseI_Bullet(benchmark::State &state)
 {
-  vpRunSpec spec;
-  spec.caseId = 1;
-  spec.array = "minimal";
-  spec.law = vpCaseLaw::classical;
-  spec.csvPath = "/dev/null";
+  const vpRunSpec spec = benchSpec(1);
   double simulated = 0.0;
   for (auto _ : state) {
     const vpRunResult r = runCase(paperConfig(), spec);
@@ -181,11 +178,7 @@ BENCHMARK(BM_RunCaseI_MuJoCo)->Unit(benchmark::kMillisecond)->Iterations(2);
 // parsed and compiled), sensors, CSV header. BM_RunCaseI_* minus this is the loop alone.
 void BM_RunCaseISetup_Bullet(benchmark::State &state)
 {
-  vpRunSpec spec;
-  spec.caseId = 1;
-  spec.array = "minimal";
-  spec.law = vpCaseLaw::classical;
-  spec.csvPath = "/dev/null";
+  const vpRunSpec spec = benchSpec(1);
   for (auto _ : state) benchmark::DoNotOptimize(runCase(setupConfig(), spec).finalErrorTrue);
 }
 BENCHMARK(BM_RunCaseISetup_Bullet)->Unit(benchmark::kMillisecond);

@@ -47,6 +47,7 @@ namespace
 {
 using vpprox_bench::paperConfig;
 using vpprox_bench::setupConfig;
+using vpprox_bench::benchSpec;
 constexpr int kPhysicsPerControl = 10;  // 1 kHz physics, 100 Hz control (config/paper.yaml)
 constexpr int kFlipEvery = 400;         // steps between reversals of the test motions (stays in the workspace)
 
@@ -384,16 +385,6 @@ BENCHMARK(BM_ClosedLoop10s)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmar
 // The real runner on the paper's configuration (config/paper.yaml, its scene: board at 0.85 m,
 // tilted 30 deg), CSV to /dev/null. Arg: case id; minimal array, classical law.
 // Counter simulated_s: simulated time of the run, for the real-time factor.
-// The runs measured: minimal array, classical law, CSV to /dev/null (written, as by the app).
-vpRunSpec benchSpec(int caseId)
-{
-  vpRunSpec spec;
-  spec.caseId = caseId;
-  spec.array = "minimal";
-  spec.law = vpCaseLaw::classical;
-  spec.csvPath = "/dev/null";
-  return spec;
-}
 // Physics steps of a run of \p cfg, counted through vpRunSpec::onPhysicsStep.
 int physicsStepsOf(const vpCaseConfig &cfg, int caseId)
 {
