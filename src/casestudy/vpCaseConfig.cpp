@@ -445,7 +445,7 @@ CaseSchema makeSchema()
                VP_FIELD(control.lambda)));
   {
     E e = E::make("control.laws", Kind::custom);
-    e.values = {"classical", "new"};
+    e.values = lawNames();
     e.allowedDoc = "1 or 2 of classical, new, no repeats";
     e.doc = "laws run for every case and array: classical v = -lambda L^+ e, new v = -lambda L^- e";
     e.set = readLaws;

@@ -75,8 +75,7 @@ struct SweepLoad {
   const vpCaseConfig *cfg{nullptr};
   vpSweepSpec spec;
   struct AxisRead {
-    bool hasValues{false};
-    bool hasRange{false};
+    bool hasValues{false};  // (a range: vpSweepAxis::isRange)
     YAML::Node first, last;  // the nodes of the first and last values, for the messages
     std::string firstPath, lastPath;
   };
@@ -115,7 +114,7 @@ E configKey(std::string path, std::string doc, std::function<std::string &(Sweep
 {
   E e = entry(std::move(path), Kind::text, std::move(doc));
   e.maxLen = 200;
-  e.allowedDoc = "without space, comma or quote; a key --set accepts (e.g. cases[id=4].normal_error_deg)";
+  e.allowedDoc = kKeyAllowed;
   e.set = [ref](SweepLoad &l, const Value &v, const Where &w) {
     if (!csvSafe(v.s) || v.s.find(' ') != std::string::npos)
       w.fail("value '" + printable(v.s) + "' has a space, comma or quote; allowed: " + kKeyAllowed);
@@ -186,7 +185,6 @@ void readCount(SweepLoad &l, const Value &v, const Where &w)
                "value " + fmtNum(axis.stop) + " is below start " + fmtNum(axis.start) + "; allowed: stop >= start");
     axis.values = {num(axis.start), num(axis.stop)};
   }
-  ar.hasRange = true;
   ar.first = w.parent["start"];
   ar.last = w.parent["stop"];
   ar.firstPath = rangePath + ".start";
@@ -200,10 +198,10 @@ void checkAxis(SweepLoad &l, const Where &w)
 {
   const vpSweepAxis &axis = axisOf(l, w);
   const SweepLoad::AxisRead &ar = axisReadOf(l, w);
-  if (ar.hasValues && ar.hasRange)
+  if (ar.hasValues && axis.isRange)
     w.R.fail(keyNodeOf(w.node, "range"), w.path + ".range", "given together with '" + w.path +
                                                                  ".values'; allowed: one of the two");
-  if (!ar.hasValues && !ar.hasRange)
+  if (!ar.hasValues && !axis.isRange)
     w.R.fail(w.node, w.path + ".values", "missing required key; allowed: values: [v1, v2, ...] or range: {start, stop, count}");
 
   std::vector<std::string> keys{axis.key};
