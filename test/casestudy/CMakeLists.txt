@@ -35,3 +35,7 @@ vpprox_add_gtest(test_casestudy_joint_space TIMEOUT 120 SOURCES test_joint_space
 vpprox_add_gtest(test_input_schema TIMEOUT 60 SOURCES test_input_schema.cpp LIBS casestudy)
 target_compile_definitions(test_input_schema PRIVATE VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>")
 add_dependencies(test_input_schema vpprox_case)
+# The criterion predicted without simulation (vpPredictCase, vpCasePosePlane) against the paper's
+# equations written out in the test, the simulator's initial plane and the logged criterion of
+# noise-free kinematic runs (~50 short runs and 12 of 10 simulated s).
+vpprox_add_gtest(test_casestudy_prediction TIMEOUT 300 SOURCES test_prediction.cpp LIBS casestudy)
