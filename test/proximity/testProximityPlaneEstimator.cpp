@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include <visp3/core/vpMath.h>
 
 #include <visp_proximity/vpProximityArray.h>
@@ -342,6 +344,88 @@ TEST(ProximityPlaneEstimator, NearlyCollinearHitsStayAccurate)
     std::cout << "[ info ] nearly collinear hits, N = " << a->size() << ": worst |nhat - n| = " << worst << std::endl;
     EXPECT_LT(worst, 1e-8) << "N = " << a->size();
   }
+}
+
+// The redundant fit (N >= 4) on noisy readings: the total-least-squares plane of all N hits,
+// computed here independently (the hit points m_i = S_i + delta_i n_Si, their centroid c, and the
+// left singular vector of the smallest singular value of the centred 3xN matrix, Eigen's
+// JacobiSVD), with D = -n . c and the residual of the header, the RMS distance of the N hits to
+// that plane (= sigma_min / sqrt(N)). With 5 mm of noise the hits are not coplanar, so the TLS
+// plane differs from the plane through any three of them (checked for every triple: its normal is
+// off by more than 1e-5 rad and its sum of squared distances is larger). The paper's redundant
+// array (tilted planes) and sensors off the rings, N = 4 to 8.
+TEST(ProximityPlaneEstimator, RedundantFitIsTheTotalLeastSquaresPlaneOfAllHits)
+{
+  std::mt19937 rng(57);
+  std::uniform_real_distribution<double> noise(-0.005, 0.005);
+  int trials = 0;
+  auto check = [&](const std::vector<vpThinFieldSensor> &s, const vpColVector &delta0, const std::string &what) {
+    const unsigned int n = static_cast<unsigned int>(s.size());
+    vpColVector delta = delta0;
+    for (unsigned int i = 0; i < n; ++i)
+      delta[i] += noise(rng);
+    Eigen::Matrix3Xd m(3, n);
+    Eigen::Vector3d axisSum = Eigen::Vector3d::Zero();
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int r = 0; r < 3; ++r) {
+        m(r, i) = s[i].getOrigin()[r] + delta[i] * s[i].getAxis()[r];
+        axisSum(r) += s[i].getAxis()[r];
+      }
+    const Eigen::Vector3d c = m.rowwise().mean();
+    const Eigen::Matrix3Xd q = m.colwise() - c;
+    const Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(q, Eigen::ComputeFullU);
+    Eigen::Vector3d nTls = svd.matrixU().col(2);
+    if (nTls.dot(axisSum) > 0.0)
+      nTls = -nTls;  // toward the sensors
+    const double dTls = -nTls.dot(c);
+    double ssTls = 0.0;
+    for (unsigned int i = 0; i < n; ++i)
+      ssTls += std::pow(nTls.dot(m.col(i)) + dTls, 2);
+    const double rmsTls = std::sqrt(ssTls / n);
+    ASSERT_NEAR(rmsTls, svd.singularValues()(2) / std::sqrt(static_cast<double>(n)), 1e-15) << what;
+
+    vpProximityPlaneFit fit;
+    ASSERT_EQ(Est(s).estimate(delta, fit), Est::OK) << what;
+    const Eigen::Vector3d nFit(fit.normal[0], fit.normal[1], fit.normal[2]);
+    EXPECT_LT((nFit - nTls).norm(), 1e-12) << what;
+    EXPECT_NEAR(fit.distance, dTls, 1e-12) << what;
+    EXPECT_NEAR(fit.residual, rmsTls, 1e-12 * rmsTls + 1e-17) << what;
+    EXPECT_GT(fit.residual, 1e-5) << what << ": noisy hits are not coplanar";
+    EXPECT_EQ(fit.nPoints, n) << what;
+
+    // Not the plane through any three of the hits.
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = i + 1; j < n; ++j)
+        for (unsigned int k = j + 1; k < n; ++k) {
+          Eigen::Vector3d n3 = (m.col(j) - m.col(i)).cross(m.col(k) - m.col(i)).normalized();
+          if (n3.dot(nTls) < 0.0)
+            n3 = -n3;
+          const double d3 = -n3.dot(m.col(i));
+          double ss3 = 0.0;
+          for (unsigned int h = 0; h < n; ++h)
+            ss3 += std::pow(n3.dot(m.col(h)) + d3, 2);
+          EXPECT_GT(std::atan2(n3.cross(nFit).norm(), n3.dot(nFit)), 1e-5)
+              << what << ": the fit is the plane through hits " << i + 1 << ", " << j + 1 << ", " << k + 1;
+          EXPECT_GT(ss3, ssTls * (1.0 + 1e-6)) << what << ", triple " << i + 1 << j + 1 << k + 1;
+        }
+    ++trials;
+  };
+  const vpProximityArray redundant = vpProximityArray::paperRedundant();
+  std::vector<vpThinFieldSensor> paper;
+  for (unsigned int i = 0; i < redundant.size(); ++i)
+    paper.push_back(redundant.getSensor(i));
+  for (int t = 0; t < 50; ++t) {
+    const Config cfg = randomConfig(redundant, rng);
+    check(paper, cfg.delta, "paper redundant array, trial " + std::to_string(t));
+  }
+  for (unsigned int n = 4; n <= 8; ++n)
+    for (int t = 0; t < 20; ++t) {
+      const std::vector<vpThinFieldSensor> s = randomSensors(n, rng);
+      vpColVector delta;
+      planeFacing(s, rng, delta);
+      check(s, delta, "N = " + std::to_string(n) + " off the rings, trial " + std::to_string(t));
+    }
+  EXPECT_EQ(trials, 50 + 5 * 20);
 }
 
 // ---------------------------------------------------------------------------------------------
