@@ -90,6 +90,16 @@ mutant render-shift          src/sim/vpSceneRenderer.cpp "test_renderer" 's/retu
 mutant classical-uses-lminus src/proximity/vpServoProximity.cpp "test_proximity_servo" 's/m_usedPlus = m_law == CLASSICAL_PSEUDO_INVERSE;/m_usedPlus = false;/'
 # The configuration loader (test_casestudy_config): an override applied even when refused.
 
+# The predicted criterion (vpPredictCase: test_casestudy_prediction, against the paper's equations
+# written out in the test) and the redundant plane fit (test_proximity_plane_estimator, against the
+# total-least-squares plane computed in the test).
+PRED=src/casestudy/vpCasePrediction.cpp
+mutant pred-truth-estimated  $PRED "test_casestudy_prediction" 's/const vpProximityModel truth{trueArray, delta, n};/const vpProximityModel truth{estArray, delta, n};/'
+mutant pred-initial-R-n      $PRED "test_casestudy_prediction" 's/const vpColVector n0 = R\.t() \* vpColVector/const vpColVector n0 = R * vpColVector/'
+mutant pred-desired-at-initial $PRED "test_casestudy_prediction" 's/const vpPlane plane = vpCasePosePlane(cfg, pose);/const vpPlane plane = vpCasePosePlane(cfg, vpCasePose::initial);/'
+mutant pred-interaction-ignored $PRED "test_casestudy_prediction" 's/cfg\.control\.interaction == vpCaseInteraction::desired ? \&deltaStar : nullptr/nullptr/'
+mutant fit-first-three-hits  src/proximity/vpProximityPlaneEstimator.cpp "test_proximity_plane_estimator" 's/^\(\s*\)n = tlsNormal(Q);/\1n = (Q.col(1) - Q.col(0)).cross(Q.col(2) - Q.col(0)).normalized();/'
+
 # ---- the copy and its baseline --------------------------------------------------------------
 echo "mutants: copying $root to $src"
 for entry in "$root"/* "$root"/.[!.]*; do
@@ -99,7 +109,13 @@ for entry in "$root"/* "$root"/.[!.]*; do
   cp -a "$entry" "$src/"
 done
 
-all_targets=$(printf '%s\n' "${targets[@]}" | tr ' ' '\n' | sort -u | tr '\n' ' ')
+# Only the selected mutants' test targets are built and run for the baseline.
+selected=()
+for i in "${!names[@]}"; do
+  if [ -z "$only" ] || [[ "${names[$i]}" =~ $only ]]; then selected+=("$i"); fi
+done
+[ ${#selected[@]} -gt 0 ] || { echo "mutants: no mutant name matches '$only'" >&2; exit 2; }
+all_targets=$(for i in "${selected[@]}"; do echo "${targets[$i]}"; done | tr ' ' '\n' | sed '/^$/d' | sort -u | tr '\n' ' ')
 echo "mutants: configuring and building the baseline ($all_targets)"
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DVPPROX_BUILD_BENCH=OFF > "$logs/configure.log" 2>&1
 # shellcheck disable=SC2086
@@ -130,9 +146,8 @@ done
 
 # ---- one mutant at a time -------------------------------------------------------------------
 killed=() survived=() notapplied=()
-for i in "${!names[@]}"; do
+for i in "${selected[@]}"; do
   name="${names[$i]}" file="${files[$i]}" expr="${exprs[$i]}"
-  [ -z "$only" ] || [[ "$name" =~ $only ]] || continue
   orig="$logs/$name.orig"
   cp "$src/$file" "$orig"
   sed -i -e "$expr" "$src/$file"
@@ -171,4 +186,5 @@ cmake --build "$build" -j "$jobs" --target $all_targets > "$logs/final-build.log
 echo
 echo "mutants: ${#killed[@]} killed, ${#survived[@]} survived, ${#notapplied[@]} not applied (logs in $logs)"
 [ ${#survived[@]} -eq 0 ] || echo "survivors: ${survived[*]}"
-[ ${#notapplied[@]} -eq 0 ] || echo "not applied: ${notapplied[*]}"
+# A sed expression that no longer changes its file (the code moved on) is an error, not a pass.
+[ ${#notapplied[@]} -eq 0 ] || { echo "not applied: ${notapplied[*]}"; exit 1; }
