@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Benchmarks (issue 7): one Google Benchmark binary. Not a timed ctest; two checks so it can't rot:
-# bench_smoke (the fast benchmarks, a few ms each) and bench_check (the "both results equal"
-# precondition, also as the gtest test_bench_equal).
+# bench_smoke (every benchmark once, briefly: a crash or a benchmark's error fails it) and
+# bench_check (the "both results equal" precondition, also as the gtest test_bench_equal).
 find_package(benchmark REQUIRED)
 
 add_library(vpprox_bench_common STATIC vpBenchControl.cpp)
@@ -35,9 +35,9 @@ else()
 endif()
 
 if(VPPROX_BUILD_TESTS)
-  add_test(NAME bench_smoke COMMAND vpprox_bench --benchmark_min_time=0.01
-           "--benchmark_filter=BM_ControlStep|BM_Stability|BM_Svd|BM_SimCollisionCheck")
-  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
+  # No filter: every benchmark runs (10 ms each, or its fixed iterations: a few whole runs).
+  add_test(NAME bench_smoke COMMAND vpprox_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 300)
   add_test(NAME bench_check COMMAND vpprox_bench --check-only)
   if(COMMAND vpprox_add_gtest)
     find_package(GTest REQUIRED)  # imported targets are directory-scoped
@@ -90,8 +90,8 @@ if(_vpprox_mujoco AND "vpClosedLoop.cpp" IN_LIST _vpprox_cs_sources2)
     find_package(GTest REQUIRED)
     include(GoogleTest)
     vpprox_add_gtest(test_bench_mujoco SOURCES test_bench_mujoco.cpp LIBS vpprox_bench_mujoco casestudy sim)
-    add_test(NAME bench_peer_smoke COMMAND vpprox_bench_peer --benchmark_min_time=0.01 "--benchmark_filter=Step")
-    set_tests_properties(bench_peer_smoke PROPERTIES TIMEOUT 120)
+    add_test(NAME bench_peer_smoke COMMAND vpprox_bench_peer --benchmark_min_time=0.01)  # every benchmark
+    set_tests_properties(bench_peer_smoke PROPERTIES TIMEOUT 300)
   endif()
 else()
   message(STATUS "bench: no MuJoCo (libmujoco-dev), the MuJoCo baseline and vpprox_bench_peer are not built")

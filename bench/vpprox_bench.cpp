@@ -8,7 +8,8 @@
 // Ratios are computed from the measurements of this same run (CPU time per iteration, so a
 // shared machine's descheduling does not enter) and printed at the end.
 //
-// Own options (removed before Google Benchmark sees the command line):
+// Exit status: 1 when the equality checks fail or a benchmark reports an error (ctest bench_smoke
+// runs every benchmark once). Own options (removed before Google Benchmark sees the command line):
 //   --check-only   run the equality checks and exit (0: equal, 1: mismatch)
 #include <benchmark/benchmark.h>
 
@@ -28,6 +29,7 @@
 #include <visp_proximity/vpServoProximity.h>
 
 #include "vpBenchControl.h"
+#include "vpBenchReporter.h"
 
 using namespace vpprox_bench;
 
@@ -179,12 +181,12 @@ namespace
 // Console output as usual, plus the CPU and real time per iteration (s) of every run, for the
 // ratios. With --benchmark_repetitions the median of the repetitions is used (robust to the
 // bursts of load of a shared machine, better still with --benchmark_enable_random_interleaving).
-class RatioReporter : public benchmark::ConsoleReporter
+class RatioReporter : public vpBenchReporter
 {
 public:
   void ReportRuns(const std::vector<Run> &runs) override
   {
-    ConsoleReporter::ReportRuns(runs);
+    vpBenchReporter::ReportRuns(runs);
     for (const Run &r : runs) {
       if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
       const double mult = benchmark::GetTimeUnitMultiplier(r.time_unit);
@@ -279,17 +281,17 @@ void printSimSummary(const RatioReporter &rep)
 {
   // The baseline is the bare step with the simulator's default solver (MLCP, PGS fallback 50).
   const std::string bare = "BM_BareBulletStep_MLCP/50", joint = "BM_SimStep_JointCommand",
-                    cart = "BM_SimStep_CartesianCommand", loop = "BM_ClosedLoopStep/redundant:0/contact:0",
-                    loopContact = "BM_ClosedLoopStep/redundant:0/contact:1";
+                    cart = "BM_SimStep_CartesianCommand", loop = "BM_ClosedLoopStep/redundant:0/csv:1",
+                    loopNoCsv = "BM_ClosedLoopStep/redundant:0/csv:0";
   const char *pieces[][2] = {{"BM_SimSensorsSampleNow/redundant:0", "ray casts (sampleNow, 3 rays)"},
                              {"BM_SimControlAndStability/redundant:0", "control law + stability criterion"},
                              {"BM_SimCollisionCheck", "collision check (snapshot + capsules/board)"},
-                             {"BM_SimLogRow", "CSV row (assembly + to_chars + fflush)"}};
+                             {"BM_SimLogRow", "CSV row of the loop (to_chars + write)"}};
   if (!rep.has(bare)) return;
   const double b = rep.seconds(bare);
   std::printf("\n---- pieces of a 1 kHz physics step, each timed alone (CPU time; direct MLCP solver) ----\n"
               "(the headline ratio is the real runner against the replay of its own motion, below: the bare\n"
-              " step's cost depends on the motion, so the pieces and the bench loop are not held against it)\n");
+              " step's cost depends on the motion, so the pieces and the loop step are not held against it)\n");
   std::printf("%-48s %9.2f us  (100 %%)\n", "bare Bullet step (same arm, motors, limits)", b * 1e6);
   auto line = [&](const char *what, double sec) {
     std::printf("%-48s %9.2f us  (%6.1f %% of the bare step)\n", what, sec * 1e6, 100.0 * sec / b);
@@ -302,21 +304,23 @@ void printSimSummary(const RatioReporter &rep)
       const std::string label = std::string(p[1]) + " / 10";
       line(label.c_str(), rep.seconds(p[0]) / 10.0);
     }
-  if (rep.has(loop)) {  // the default: arm-board contact dynamics off, as vpRobotPandaSimParams
+  if (rep.has(loop)) {  // vpClosedLoop::step on config/paper.yaml case 1, per physics step
     const double w = rep.seconds(loop) / 10.0;
-    std::printf("%-48s %9.2f us\n", "bench loop step, contact off (its own motion)", w * 1e6);
-    if (rep.has(loopContact)) {
-      const double wc = rep.seconds(loopContact) / 10.0;
-      std::printf("%-48s %9.2f us\n", "bench loop step, arm-board contact on", wc * 1e6);
-      line("arm-board contact (loop with - without)", wc - w);
+    std::printf("%-48s %9.2f us\n", "vpClosedLoop step, per physics step", w * 1e6);
+    if (rep.has(loopNoCsv)) {
+      const double wn = rep.seconds(loopNoCsv) / 10.0;
+      std::printf("%-48s %9.2f us\n", "vpClosedLoop step without CSV", wn * 1e6);
+      line("CSV in the loop (with - without) / 10", w - wn);
     }
   }
   for (int red = 0; red < 2; ++red) {
     const std::string name = std::string("BM_ClosedLoop10s/redundant:") + (red ? "1" : "0") + "/iterations:3";
     if (!rep.has(name)) continue;
-    std::printf("real-time factor, 10 s closed loop, %s array: %.1f (wall clock), %.1f (CPU)  target >= 50: %s\n",
-                red ? "redundant" : "minimal", 10.0 / rep.realSeconds(name), 10.0 / rep.seconds(name),
-                10.0 / rep.realSeconds(name) >= 50.0 ? "met" : "MISSED");
+    const double sim = rep.simulated(name);
+    std::printf("real-time factor, vpClosedLoop case 1 without set-up, %s array, %.2f s simulated: %.1f (wall clock), "
+                "%.1f (CPU)  target >= 50: %s\n",
+                red ? "redundant" : "minimal", sim, sim / rep.realSeconds(name), sim / rep.seconds(name),
+                sim / rep.seconds(name) >= 50.0 ? "met" : "MISSED");
   }
   for (const char *c : {"1", "4"}) {
     const std::string name = std::string("BM_RunCase/case:") + c + "/iterations:2";
@@ -393,5 +397,5 @@ int main(int argc, char **argv)
   printSimSummary(rep);
   printRunnerSummary(rep);
 #endif
-  return 0;
+  return rep.exitCode("vpprox_bench");
 }

@@ -30,6 +30,7 @@
 #include "vpBenchCaseConfig.h"
 #include "vpBenchMujoco.h"
 #include "vpBenchMujocoLoop.h"
+#include "vpBenchReporter.h"
 
 namespace
 {
@@ -191,4 +192,13 @@ void BM_RunCaseISetup_MuJoCo(benchmark::State &state)
 BENCHMARK(BM_RunCaseISetup_MuJoCo)->Unit(benchmark::kMillisecond);
 }  // namespace
 
-BENCHMARK_MAIN();
+// Exit status 1 when a benchmark reports an error (ctest bench_peer_smoke runs every benchmark once).
+int main(int argc, char **argv)
+{
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  vpBenchReporter rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  benchmark::Shutdown();
+  return rep.exitCode("vpprox_bench_peer");
+}

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
-// vpprox_bench, part 2: one 1 kHz step of the closed loop on the simulated Panda, broken down,
-// against a bare Bullet step of the same arm (vpBenchBareBullet); a 10 s closed-loop run for
-// the real-time factor. The closed loop mirrors src/casestudy/vpCaseRunner.cpp: at 100 Hz
-// (every 10th physics step) read the sensors, get n_T, run the control law, the stability
-// criterion (true L_e x the inverse used, Gershgorin) and log one CSV row; step the physics at 1 kHz.
+// vpprox_bench, part 2: the pieces of a 1 kHz step of the simulated Panda (the physics, the
+// simulator's wrapper, the ray casts, the law and criterion, the CSV writer, the collision check),
+// each timed alone against a bare Bullet step of the same arm (vpBenchBareBullet); the closed loop
+// itself is timed only as the library runs it: vpClosedLoop (src/casestudy), stepped one control
+// period per iteration (BM_ClosedLoopStep), a whole run without its set-up (BM_ClosedLoop10s), and
+// runCase against the bare world replaying the run's own motion (BM_RunnerVsReplay).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,15 +14,19 @@
 #include <vector>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpRxyzVector.h>
-#include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
 
 #include <visp_proximity/vpProximityStability.h>
@@ -36,6 +41,7 @@
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpCaseRunner.h>
 #include <casestudy/vpCaseScene.h>
+#include <casestudy/vpClosedLoop.h>
 #endif
 
 #include "vpBenchBareBullet.h"
@@ -48,7 +54,6 @@ namespace
 using vpprox_bench::paperConfig;
 using vpprox_bench::setupConfig;
 using vpprox_bench::benchSpec;
-constexpr int kPhysicsPerControl = 10;  // 1 kHz physics, 100 Hz control (config/paper.yaml)
 constexpr int kFlipEvery = 400;         // steps between reversals of the test motions (stays in the workspace)
 
 const vpPandaModel &model()
@@ -117,15 +122,13 @@ struct Scene {
   vpPlane fPlane;                 // the board's plane in F_0
 };
 
-// ---- the pieces of one control step of the runner, as functions shared by the benchmarks ----
+// ---- pieces of a control step (library calls on the bench scene), each timed alone below ----
 struct ControlScratch {
-  vpColVector delta, deltaTrue, nT{vpColVector(3)}, v{vpColVector(6, 0.0)}, q{vpColVector(7)};
+  vpColVector delta, deltaTrue, nT{vpColVector(3)}, v{vpColVector(6, 0.0)};
   vpProximityStabilityWorkspace stab;
   vpProximity::Vec3 eTrue;
-  double row[3 * 16 + 64];
   vpSceneSnapshot snap;
-  vpHomogeneousMatrix fMe;  // of the control period (targetNormal), reused by logRow
-  vpThetaUVector tu;
+  vpHomogeneousMatrix fMe;  // of the control period (targetNormal)
   explicit ControlScratch(unsigned n) : delta(n), deltaTrue(n) {}
 };
 
@@ -161,35 +164,6 @@ int collisionCheck(Scene &s, ControlScratch &c)
   return vpSimBoard::firstCapsuleTouching(c.snap, s.tMfCheck, 0.8, 0.8);
 }
 #endif
-void logRow(Scene &s, ControlScratch &c, vpCsvLog &log, double t)
-{
-  // the runner's row: t, e, e_true, v, delta, delta_true, n_T, n^_T, criterion, lambda_min, q, t_E, theta u
-  s.robot.getPosition(vpRobot::JOINT_STATE, c.q);
-  const vpHomogeneousMatrix &fMe = c.fMe;
-  c.tu.buildFrom(fMe);
-  const vpThetaUVector &tu = c.tu;
-  const vpProximity::Vec3 &e = s.task.e();
-  const unsigned N = s.array.size();
-  int k = 0;
-  c.row[k++] = t;
-  for (int i = 0; i < 3; ++i) c.row[k++] = e[i];
-  for (int i = 0; i < 3; ++i) c.row[k++] = c.eTrue[i];
-  for (unsigned i = 0; i < 6; ++i) c.row[k++] = c.v[i];
-  for (unsigned i = 0; i < N; ++i) c.row[k++] = c.delta[i];
-  for (unsigned i = 0; i < N; ++i) c.row[k++] = c.deltaTrue[i];
-  for (unsigned i = 0; i < 3; ++i) c.row[k++] = c.nT[i];
-  for (unsigned i = 0; i < 3; ++i) c.row[k++] = c.nT[i];
-  c.row[k++] = c.stab.criterion();
-  c.row[k++] = c.stab.lambdaMin();
-  for (unsigned i = 0; i < 7; ++i) c.row[k++] = c.q[i];
-  for (unsigned i = 0; i < 3; ++i) c.row[k++] = fMe[i][3];
-  for (unsigned i = 0; i < 3; ++i) c.row[k++] = tu[i];
-  if (log.isOpen()) {
-    log.add(c.row, k);
-    log.endRow();
-  }
-}
-
 // ---------------------------------------------------------------- physics
 void bareStep(benchmark::State &state, bool limits, vpBareSolver solver = vpBareSolver::PGS)
 {
@@ -292,24 +266,6 @@ void BM_SimControlAndStability(benchmark::State &state)
 }
 BENCHMARK(BM_SimControlAndStability)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-void BM_SimLogRow(benchmark::State &state)
-{
-  Scene s(false);
-  ControlScratch c(s.array.size());
-  readSensors(s, c);
-  targetNormal(s, c);
-  control(s, c);
-  stabilityCriterion(s, c);
-  vpCsvLog log;
-  log.open("/dev/null", vpCsvLog::runColumns(static_cast<int>(s.array.size())));
-  double t = 0.0;
-  for (auto _ : state) {
-    logRow(s, c, log, t);
-    t += 0.01;
-  }
-}
-BENCHMARK(BM_SimLogRow)->Unit(benchmark::kMicrosecond);
-
 #ifdef VPPROX_BENCH_RUNCASE
 // The runner's per-control-step collision check: robot.fillSnapshot + vpSimBoard::firstCapsuleTouching.
 void BM_SimCollisionCheck(benchmark::State &state)
@@ -325,63 +281,115 @@ void BM_SimCollisionCheck(benchmark::State &state)
 BENCHMARK(BM_SimCollisionCheck)->Unit(benchmark::kMicrosecond);
 #endif
 
-// ---------------------------------------------------------------- the whole loop
-/*! One control period of the runner: sensors, normal, law, criterion, log, collision check (when
-    the casestudy library has it), then 10 physics steps. */
-bool controlPeriod(Scene &s, ControlScratch &c, vpCsvLog &log)
-{
-  if (!readSensors(s, c)) return false;
-  targetNormal(s, c);
-  control(s, c);
-  stabilityCriterion(s, c);
-  logRow(s, c, log, s.robot.getTime());
 #ifdef VPPROX_BENCH_RUNCASE
-  if (collisionCheck(s, c) >= 0) return false;  // never with tMfCheck; keeps the call observable
-#endif
-  s.robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, c.v);
-  for (int k = 0; k < kPhysicsPerControl; ++k) s.robot.step();
-  return true;
+// ---------------------------------------------------------------- the closed loop (vpClosedLoop)
+/*! config/paper.yaml with the longest run it allows (3600 s) and no early end: a loop stepped
+    by the benchmark runs as long as the benchmark wants it to. */
+const vpCaseConfig &longConfig()
+{
+  static const vpCaseConfig cfg = [] {
+    vpCaseConfig c = paperConfig();
+    c.control.duration_s = 3600.0;
+    c.stop.end_on_convergence = false;
+    return c;
+  }();
+  return cfg;
+}
+vpRunSpec loopSpec(int caseId, bool redundant, bool csv)
+{
+  vpRunSpec spec = benchSpec(caseId);
+  if (redundant) spec.array = "redundant";
+  if (!csv) spec.csvPath.clear();
+  return spec;
 }
 
-// Per physics step (the benchmark's time is divided by 10: one iteration = one control period).
+// The CSV writer alone, on a row of the real loop: the first row of a short vpClosedLoop run,
+// read back from its file (names and values as the loop wrote them), then appended again and
+// again to a log of the same columns open on /dev/null (to_chars of every value, one write).
+void BM_SimLogRow(benchmark::State &state)
+{
+  const std::string path = "/tmp/vpprox_bench_row_" + std::to_string(::getpid()) + ".csv";
+  {
+    vpRunSpec spec = benchSpec(1);
+    spec.csvPath = path;
+    vpClosedLoop loop(setupConfig(), spec);
+    while (loop.step()) {
+    }
+    loop.finish();
+  }
+  std::vector<std::string> columns;
+  std::vector<double> row;
+  {
+    std::ifstream in(path);
+    std::string header, first, cell;
+    std::getline(in, header);
+    std::getline(in, first);
+    std::istringstream h(header), r(first);
+    while (std::getline(h, cell, ',')) columns.push_back(cell);
+    while (std::getline(r, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+  }
+  std::remove(path.c_str());
+  if (columns.empty() || row.size() != columns.size()) {
+    state.SkipWithError("the loop's CSV has no first row of the header's width");
+    return;
+  }
+  vpCsvLog log;
+  log.open("/dev/null", columns);
+  for (auto _ : state) {
+    log.add(row.data(), static_cast<int>(row.size()));
+    log.endRow();
+  }
+  state.counters["columns"] = static_cast<double>(columns.size());
+}
+BENCHMARK(BM_SimLogRow)->Unit(benchmark::kMicrosecond);
+
+/*! One control period of the real loop (vpClosedLoop::step: sensors, normal estimate, law,
+    criterion, CSV row unless csv:0, collision check, stop rules, then 10 physics steps with the
+    Cartesian-to-joint conversion at each), on config/paper.yaml case 1 run for up to 3600 s (the
+    arm converges within the first seconds and then holds the pose). The time per physics step is
+    the time per iteration / 10. Set-up (a new loop when a run ends) is not timed. */
 void BM_ClosedLoopStep(benchmark::State &state)
 {
-  Scene s(state.range(0) != 0, vpRobotPandaSimParams().solverIterations, state.range(1) != 0);
-  ControlScratch c(s.array.size());
-  vpCsvLog log;
-  log.open("/dev/null", vpCsvLog::runColumns(static_cast<int>(s.array.size())));
+  const vpRunSpec spec = loopSpec(1, state.range(0) != 0, state.range(1) != 0);
+  auto loop = std::make_unique<vpClosedLoop>(longConfig(), spec);
   for (auto _ : state)
-    if (!controlPeriod(s, c, log)) {
-      state.SkipWithError("target lost or arm touches the board");
-      break;
-    }
-  state.SetItemsProcessed(state.iterations() * kPhysicsPerControl);
-}
-BENCHMARK(BM_ClosedLoopStep)->ArgNames({"redundant", "contact"})->Args({0, 1})->Args({1, 1})->Args({0, 0})->Unit(benchmark::kMicrosecond);
-
-// A 10 s closed-loop run from a fresh robot (1000 control periods, 10000 physics steps), one core.
-void BM_ClosedLoop10s(benchmark::State &state)
-{
-  for (auto _ : state) {
-    state.PauseTiming();
-    auto s = std::make_unique<Scene>(state.range(0) != 0);
-    ControlScratch c(s->array.size());
-    vpCsvLog log;
-    log.open("/dev/null", vpCsvLog::runColumns(static_cast<int>(s->array.size())));
-    state.ResumeTiming();
-    for (int k = 0; k < 1000; ++k)
-      if (!controlPeriod(*s, c, log)) {
-        state.SkipWithError("target lost or arm touches the board");
+    if (!loop->step()) {
+      state.PauseTiming();
+      const vpRunResult r = loop->finish();
+      if (r.status != vpRunStatus::NotConverged && r.status != vpRunStatus::Converged) {
+        state.SkipWithError(("the loop stopped: " + r.message).c_str());
         break;
       }
+      loop = std::make_unique<vpClosedLoop>(longConfig(), spec);
+      state.ResumeTiming();
+    }
+  state.SetItemsProcessed(state.iterations() * std::lround(longConfig().control.period_s / longConfig().robot.physics_dt_s));
+}
+BENCHMARK(BM_ClosedLoopStep)->ArgNames({"redundant", "csv"})->Args({0, 1})->Args({1, 1})->Args({0, 0})->Unit(benchmark::kMicrosecond);
+
+/*! A whole run of config/paper.yaml case 1 (10 s: 1001 control steps, 10010 physics steps with the
+    safe stop) in vpClosedLoop, without its set-up (the loop's construction is not timed): the
+    real-time factor of the loop, counter simulated_s. BM_RunCase minus this is the set-up. */
+void BM_ClosedLoop10s(benchmark::State &state)
+{
+  const vpRunSpec spec = loopSpec(1, state.range(0) != 0, true);
+  double simulated = 0.0;
+  for (auto _ : state) {
     state.PauseTiming();
-    s.reset();
+    auto loop = std::make_unique<vpClosedLoop>(paperConfig(), spec);
+    state.ResumeTiming();
+    while (loop->step()) {
+    }
+    const vpRunResult r = loop->finish();
+    state.PauseTiming();
+    simulated = r.tEnd;
+    loop.reset();
     state.ResumeTiming();
   }
+  state.counters["simulated_s"] = simulated;
 }
 BENCHMARK(BM_ClosedLoop10s)->ArgName("redundant")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-#ifdef VPPROX_BENCH_RUNCASE
 // The real runner on the paper's configuration (config/paper.yaml, its scene: board at 0.85 m,
 // tilted 30 deg), CSV to /dev/null. Arg: case id; minimal array, classical law.
 // Counter simulated_s: simulated time of the run, for the real-time factor.
