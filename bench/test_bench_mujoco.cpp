@@ -2,7 +2,7 @@
 // Issue 20: the MuJoCo baseline is the same system as the project's before it is timed against it.
 //   - forward kinematics of the generated MJCF = vpPandaModel's, to 1e-9 m / 1e-9;
 //   - rangefinder readings = the analytic ray/plane intersection (and -1 where the ray misses);
-//   - the closed-loop case I with both engines: joint trajectories compared.
+//   - the closed-loop case I with both engines (vpClosedLoop on each plant): joint trajectories compared.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,10 +19,11 @@
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpCaseRunner.h>
 #include <casestudy/vpCaseScene.h>
+#include <casestudy/vpClosedLoop.h>
 
 #include "vpBenchCaseConfig.h"
 #include "vpBenchMujoco.h"
-#include "vpBenchMujocoLoop.h"
+#include "vpBenchMujocoPlant.h"
 
 namespace
 {
@@ -143,15 +144,17 @@ TEST(BenchMujoco, RangefinderEqualsAnalyticIntersection)
   }
 }
 
-// Case I of config/paper.yaml (minimal array, classical law) with both engines: the runner on the
-// Bullet Panda and vpBenchMujocoLoop on MuJoCo, same noise draws. Both must converge; the joint
+// Case I of config/paper.yaml (minimal array, classical law) with both engines: the real loop
+// (vpClosedLoop) on the Bullet Panda and on vpBenchMujocoPlant, same noise draws (the same sensor
+// model), the same command resolution (vpPandaCommandResolver). Both must end alike; the joint
 // trajectories differ only by how each engine executes the joint velocity targets it is given:
 // q(t) = q(0) + int target + int e, e = qdot - target the tracking error, and what the loop does not
 // correct (3 of the 6 twist components, the arm's redundancy) keeps the integrated difference. The
 // tolerance is that integral: |q_mujoco,i - q_bullet,i| <= int |e_mujoco,i| + |e_bullet,i| dt (max over
 // the joints), each engine's tracking error measured in its own run. A wrong model (a link offset,
-// a wrong joint axis, a sensor misplaced) moves the arm somewhere else for the same readings, and
-// the readings are checked against the analytic intersection at every control step.
+// a wrong joint axis, a sensor misplaced) moves the arm somewhere else for the same readings; every
+// ray MuJoCo casts is checked against the analytic ray/plane intersection, and MuJoCo's F_E against
+// vpPandaModel's at the same joints, at every sample.
 TEST(BenchMujoco, ClosedLoopCaseIJointTrajectories)
 {
   const vpCaseConfig &cfg = paperConfig();
@@ -181,16 +184,20 @@ TEST(BenchMujoco, ClosedLoopCaseIJointTrajectories)
   };
   const vpRunResult rb = runCase(cfg, spec);
   const double rmsBullet = std::sqrt(sumSq / static_cast<double>(n));
-  const vpBenchMujocoRun rm = vpBenchMujocoLoop::run(cfg, 1, "minimal", vpBenchMujocoSettings::userDefaults(model()), true, true);
+  vpClosedLoop loop(cfg, spec, vpBenchMujocoPlant::factory(vpBenchMujocoSettings::userDefaults(model()), true, true));
+  while (loop.step()) {
+  }
+  const vpRunResult rm = loop.finish();
+  const vpBenchMujocoStats st = dynamic_cast<const vpBenchMujocoPlant &>(loop.plant()).stats();
 
-  ASSERT_EQ(rm.status, "completed") << rm.message;
+  ASSERT_EQ(toString(rm.status), std::string(toString(rb.status))) << rm.message;
   ASSERT_EQ(rb.steps, rm.steps);
-  ASSERT_EQ(qBullet.size(), rm.q.size());
+  ASSERT_EQ(qBullet.size(), st.q.size());
   double dq = 0.0, dqEnd = 0.0;
   std::size_t kMax = 0;
   for (std::size_t k = 0; k < qBullet.size(); ++k)
     for (std::size_t i = 0; i < 7; ++i) {
-      const double d = std::fabs(qBullet[k][i] - rm.q[k][i]);
+      const double d = std::fabs(qBullet[k][i] - st.q[k][i]);
       if (d > dq) {
         dq = d;
         kMax = k;
@@ -198,17 +205,19 @@ TEST(BenchMujoco, ClosedLoopCaseIJointTrajectories)
       if (k + 1 == qBullet.size()) dqEnd = std::max(dqEnd, d);
     }
   double bound = 0.0;
-  for (std::size_t i = 0; i < 7; ++i) bound = std::max(bound, l1Bullet[i] + rm.l1TrackingError[i]);
-  std::printf("case I, %zu physics steps: Bullet |e_true| %.3g -> %.3g m, MuJoCo %.3g -> %.3g m; max |q_mujoco - q_bullet| = %.3g rad "
-              "(at t = %.3f s), %.3g rad at the end; tolerance max_i int |e_mujoco,i| + |e_bullet,i| dt = %.3g rad\n",
-              qBullet.size(), rb.initialErrorTrue, rb.finalErrorTrue, rm.initialErrorTrue, rm.finalErrorTrue, dq,
-              static_cast<double>(kMax + 1) * cfg.robot.physics_dt_s, dqEnd, bound);
+  for (std::size_t i = 0; i < 7; ++i) bound = std::max(bound, l1Bullet[i] + st.l1TrackingError[i]);
+  std::printf("case I, %zu physics steps: Bullet |e_true| %.3g -> %.3g m (%s), MuJoCo %.3g -> %.3g m (%s); max |q_mujoco - q_bullet| = "
+              "%.3g rad (at t = %.3f s), %.3g rad at the end; tolerance max_i int |e_mujoco,i| + |e_bullet,i| dt = %.3g rad\n",
+              qBullet.size(), rb.initialErrorTrue, rb.finalErrorTrue, toString(rb.status), rm.initialErrorTrue, rm.finalErrorTrue,
+              toString(rm.status), dq, static_cast<double>(kMax + 1) * cfg.robot.physics_dt_s, dqEnd, bound);
   std::printf("velocity tracking |qdot - target| in the run: Bullet max %.3g rms %.3g rad/s, MuJoCo max %.3g rms %.3g rad/s; "
-              "MuJoCo rangefinders vs analytic at the %d control steps: max %.3g m\n",
-              maxTrack, rmsBullet, rm.maxTrackingError, rm.rmsTrackingError, rm.steps, rm.maxRangeError);
+              "MuJoCo's rays vs analytic: max %.3g m, its F_E vs vpPandaModel's: max %.3g\n",
+              maxTrack, rmsBullet, st.maxTrackingError, st.rmsTrackingError, st.maxRayError, st.maxFkError);
+  EXPECT_EQ(rb.status, vpRunStatus::Converged);
   EXPECT_LT(rb.finalErrorTrue, cfg.stop.convergence_threshold_m);
   EXPECT_LT(rm.finalErrorTrue, cfg.stop.convergence_threshold_m);
-  EXPECT_LT(rm.maxRangeError, 1e-12);
+  EXPECT_LT(st.maxRayError, 1e-12);
+  EXPECT_LT(st.maxFkError, 1e-9);
   EXPECT_LE(dq, bound);
 }
 

@@ -74,6 +74,8 @@ private:
   std::ostringstream m_os;
 };
 
+constexpr int kBoardGroup = 1;  // geom group of the board (castBoardRay sees only it)
+
 void linkCapsules(Writer &w, const vpPandaModelData &d, int link)
 {
   int k = 0;
@@ -109,7 +111,7 @@ std::string vpBenchMujocoMjcf(const vpPandaModel &model, const vpBenchMujocoSett
     w << "<geom name=\"board\" type=\"box\" pos=\"";
     w.vec(fMt.t - halfThickness * fMt.R.col(2)) << "\" quat=\"";
     w.quat(fMt.R) << "\" size=\"" << 0.5 * board->width << ' ' << 0.5 * board->height << ' ' << halfThickness
-                  << "\" contype=\"0\" conaffinity=\"0\"/>\n";
+                  << "\" contype=\"0\" conaffinity=\"0\" group=\"" << kBoardGroup << "\"/>\n";
   }
   for (std::size_t i = 0; i < 7; ++i) {
     const Pose p = dhFixed(d.dh[i]);
@@ -275,6 +277,14 @@ void vpBenchMujoco::get_fMe(vpHomogeneousMatrix &fMe) const
 unsigned int vpBenchMujoco::sensorCount() const { return m_impl->nSensors; }
 
 double vpBenchMujoco::range(unsigned int i) const { return m_impl->d->sensordata[i]; }
+
+double vpBenchMujoco::castBoardRay(const double *fOrigin, const double *fDir) const
+{
+  mjtByte groups[mjNGROUP] = {};
+  groups[kBoardGroup] = 1;  // the board alone: the arm's capsules are in group 0
+  int geom = -1;  // written by mj_ray (2.2.2 does not accept null)
+  return mj_ray(m_impl->m, m_impl->d, fOrigin, fDir, groups, 1, -1, &geom);
+}
 
 void vpBenchMujoco::fillCapsules(vpSceneSnapshot &snap) const
 {

@@ -94,6 +94,9 @@ public:
   unsigned int sensorCount() const;
   /*! Rangefinder \p i (m) at the last beginStep / setPosition, -1 when its ray meets nothing. */
   double range(unsigned int i) const;
+  /*! Distance (m) along the ray \p fOrigin + s \p fDir (F_0, \p fDir unit) to the board (mj_ray
+      restricted to the board's geom group), -1 when it misses, as of the last beginStep / setPosition. */
+  double castBoardRay(const double *fOrigin, const double *fDir) const;
   /*! The capsules of the arm and of the array's body in F_0 from MuJoCo's geom poses (the runner's
       collision check), time; rays and board untouched. */
   void fillCapsules(vpSceneSnapshot &snap) const;

@@ -7,7 +7,8 @@
 //   - one step with the sensors read: vpRobotPandaSim's step and its ray casts against the board
 //     against MuJoCo's step of the model with the board and the rangefinders;
 //   - one full closed-loop run of case I (config/paper.yaml, minimal array, classical law): the
-//     runner (runCase) against vpBenchMujocoLoop (the same loop on MuJoCo). Counter simulated_s.
+//     real loop (vpClosedLoop) on the Bullet plant against the same loop on the MuJoCo plant
+//     (vpBenchMujocoPlant). Counter simulated_s.
 // The equality of the two systems is checked by test_bench_mujoco (ctest), not here.
 #include <benchmark/benchmark.h>
 
@@ -25,11 +26,12 @@
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpCaseRunner.h>
 #include <casestudy/vpCaseScene.h>
+#include <casestudy/vpClosedLoop.h>
 
 #include "vpBenchBareBullet.h"
 #include "vpBenchCaseConfig.h"
 #include "vpBenchMujoco.h"
-#include "vpBenchMujocoLoop.h"
+#include "vpBenchMujocoPlant.h"
 #include "vpBenchReporter.h"
 
 namespace
@@ -143,27 +145,20 @@ void BM_SensorStep_MuJoCo(benchmark::State &state)
 BENCHMARK(BM_SensorStep_MuJoCo)->Unit(benchmark::kMicrosecond);
 
 // ---------------------------------------------------------------- one closed-loop run of case I
-void BM_RunCaseI_Bullet(benchmark::State &state)
+/*! One whole run of case I per iteration (config \p cfg, minimal array, classical law, CSV to
+    /dev/null, set-up included) in the real loop, vpClosedLoop, on the plant \p makePlant makes
+    (empty: the Bullet Panda). Counter simulated_s. */
+void timeRuns(benchmark::State &state, const vpCaseConfig &cfg, const vpCasePlantFactory &makePlant)
 {
   const vpRunSpec spec = benchSpec(1);
   double simulated = 0.0;
   for (auto _ : state) {
-    const vpRunResult r = runCase(paperConfig(), spec);
-    simulated = r.tEnd;
-    benchmark::DoNotOptimize(r.finalErrorTrue);
-  }
-  state.counters["simulated_s"] = simulated;
-}
-BENCHMARK(BM_RunCaseI_Bullet)->Unit(benchmark::kMillisecond)->Iterations(2);
-
-void BM_RunCaseI_MuJoCo(benchmark::State &state)
-{
-  const vpBenchMujocoSettings s = vpBenchMujocoSettings::userDefaults(scene().model());
-  double simulated = 0.0;
-  for (auto _ : state) {
-    const vpBenchMujocoRun r = vpBenchMujocoLoop::run(paperConfig(), 1, "minimal", s);
-    if (r.status != "completed") {
-      state.SkipWithError(("MuJoCo case I stopped: " + r.message).c_str());
+    vpClosedLoop loop(cfg, spec, makePlant);
+    while (loop.step()) {
+    }
+    const vpRunResult r = loop.finish();
+    if (r.status != vpRunStatus::Converged && r.status != vpRunStatus::NotConverged) {
+      state.SkipWithError(("case I stopped: " + r.message).c_str());
       break;
     }
     simulated = r.tEnd;
@@ -171,24 +166,20 @@ void BM_RunCaseI_MuJoCo(benchmark::State &state)
   }
   state.counters["simulated_s"] = simulated;
 }
+vpCasePlantFactory mujoco() { return vpBenchMujocoPlant::factory(vpBenchMujocoSettings::userDefaults(scene().model())); }
+
+void BM_RunCaseI_Bullet(benchmark::State &state) { timeRuns(state, paperConfig(), {}); }
+BENCHMARK(BM_RunCaseI_Bullet)->Unit(benchmark::kMillisecond)->Iterations(2);
+void BM_RunCaseI_MuJoCo(benchmark::State &state) { timeRuns(state, paperConfig(), mujoco()); }
 BENCHMARK(BM_RunCaseI_MuJoCo)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // The set-up of one run with the shortest loop the configuration allows (two control rows, one
 // control period, the safe stop: 20 physics steps), as vpprox_bench's BM_RunCaseSetup: scene,
 // inverse kinematics of the initial pose, the engine's world (Bullet's; MuJoCo's MJCF written,
 // parsed and compiled), sensors, CSV header. BM_RunCaseI_* minus this is the loop alone.
-void BM_RunCaseISetup_Bullet(benchmark::State &state)
-{
-  const vpRunSpec spec = benchSpec(1);
-  for (auto _ : state) benchmark::DoNotOptimize(runCase(setupConfig(), spec).finalErrorTrue);
-}
+void BM_RunCaseISetup_Bullet(benchmark::State &state) { timeRuns(state, setupConfig(), {}); }
 BENCHMARK(BM_RunCaseISetup_Bullet)->Unit(benchmark::kMillisecond);
-
-void BM_RunCaseISetup_MuJoCo(benchmark::State &state)
-{
-  const vpBenchMujocoSettings s = vpBenchMujocoSettings::userDefaults(scene().model());
-  for (auto _ : state) benchmark::DoNotOptimize(vpBenchMujocoLoop::run(setupConfig(), 1, "minimal", s).finalErrorTrue);
-}
+void BM_RunCaseISetup_MuJoCo(benchmark::State &state) { timeRuns(state, setupConfig(), mujoco()); }
 BENCHMARK(BM_RunCaseISetup_MuJoCo)->Unit(benchmark::kMillisecond);
 }  // namespace
 

@@ -51,7 +51,6 @@ public:
     m_robot.setPosition(scene.initialJoints());  // IK of the initial pose, checked reachable by vpCaseScene
     m_robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   }
-  vpCasePlantKind kind() const override { return vpCasePlantKind::bullet; }
   const vpSimSensorPlatform &platform() const override { return m_robot; }
   bool hasJoints() const override { return true; }
   void getJoints(vpColVector &q) const override { m_robot.getPosition(vpRobot::JOINT_STATE, q); }
@@ -111,7 +110,6 @@ public:
     m_ee.setTarget(scene.fMt(), scene.targetWidth(), scene.targetHeight());
     m_ee.setPosition(scene.fMe_initial());
   }
-  vpCasePlantKind kind() const override { return vpCasePlantKind::kinematic; }
   const vpSimSensorPlatform &platform() const override { return m_ee; }
   bool hasJoints() const override { return false; }
   void getJoints(vpColVector &) const override {}

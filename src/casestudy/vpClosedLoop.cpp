@@ -74,10 +74,11 @@ struct vpClosedLoop::Impl {
   vpRunResult res;
   double lastAbove{0.0};  // last time max_i |e_true_i| >= threshold (set at the first logged row)
 
-  Impl(const vpCaseConfig &c, const vpRunSpec &s)
+  Impl(const vpCaseConfig &c, const vpRunSpec &s, const vpCasePlantFactory &makePlant)
     : cfg(c), spec(s), trueArray(vpCaseScene::makeArray(c, s.array)), estArray(vpCaseScene::makeArray(c, s.array, s.caseId)),
       N(trueArray.size()), scene(c, s.plant == vpCasePlantKind::bullet),
-      plant(vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)), task(estArray), fNormal(column(scene.fMt(), 2)),
+      plant(makePlant ? makePlant(scene, trueArray) : vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)),
+      task(estArray), fNormal(column(scene.fMt(), 2)),
       delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7),
       jointSpace(c.control.command == vpCaseCommand::joint_velocities), qdot(7, 0.0), qdot2(7, 0.0)
   {
@@ -106,7 +107,10 @@ struct vpClosedLoop::Impl {
   bool controlStep();
 };
 
-vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : m(std::make_unique<Impl>(cfg, spec))
+vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : vpClosedLoop(cfg, spec, vpCasePlantFactory()) {}
+
+vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec, const vpCasePlantFactory &makePlant)
+  : m(std::make_unique<Impl>(cfg, spec, makePlant))
 {
   Impl &I = *m;
   I.res.spec = spec;

@@ -4,6 +4,7 @@
 add_library(sim
   vpPandaModel.cpp
   vpRobotPandaSim.cpp
+  vpPandaCommandResolver.cpp
   vpSimJointConstraint.cpp
   vpSimProximitySensors.cpp
   vpSimKinematicEndEffector.cpp

@@ -6,7 +6,6 @@
 #include <sstream>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <btBulletCollisionCommon.h>
@@ -22,12 +21,12 @@
 #include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/robot/vpRobotException.h>
 
+#include <visp_proximity/sim/vpPandaCommandResolver.h>
 #include <visp_proximity/sim/vpSimException.h>
 
 #include "vpSimCollisionGroups.h"
 #include "vpSimDetail.h"
 #include "vpSimJointConstraint.h"
-#include "vpSimLinalg6.h"
 
 namespace
 {
@@ -35,8 +34,6 @@ using vpSimDetail::num;
 using vpSimDetail::fillPose;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Vec7 = Eigen::Matrix<double, 7, 1>;
-using Mat67 = Eigen::Matrix<double, 6, 7>;
-using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 btTransform toBt(const Eigen::Matrix3d &R, const Eigen::Vector3d &t)
 {
@@ -144,10 +141,9 @@ void checkFinite(const vpColVector &v, unsigned size, const std::string &what)
 }  // namespace
 
 struct vpRobotPandaSim::Impl {
-  enum class Mode { Joint, EndEffector, Reference };
-
   vpPandaModel model;
   vpRobotPandaSimParams params;
+  vpPandaCommandResolver command;  // steps 1-3 of the class description (uses model: declared after it)
 
   // Bullet objects, declared in construction order (destroyed in reverse after removal from the world).
   std::unique_ptr<btDefaultCollisionConfiguration> config;
@@ -177,26 +173,13 @@ struct vpRobotPandaSim::Impl {
   double samplingTime{0.0};         // s, the control period of setVelocity()
   unsigned int samplingSteps{0};    // physics steps per setVelocity()
   vpColVector qDisplacementRef;     // joints at the previous getDisplacement()
-  Mode mode{Mode::Joint};
-  Vec7 qdotCommand{Vec7::Zero()};  // JOINT_STATE command (saturated)
-  Vec6 twistCommand{Vec6::Zero()}; // Cartesian command (saturated), in F_E or F_0
-  double cartesianScale{1.0};
-  double lastScale{1.0};
   Vec7 lastTargets{Vec7::Zero()};
-  std::optional<int> limitReached;
-  // sigma_min(fJe) of the last Cartesian conversion: lastA = fJe fJe^T is kept, sigma_min is
-  // computed from it on demand when the step did not need it (mutable cache).
-  bool converted{false};
-  Mat6 lastA{Mat6::Zero()};
-  mutable std::optional<double> sigmaMin;
-  bool nearSingular{false};
   unsigned long long steps{0};
 
-  // scratch (no allocation per step)
-  vpPandaPoses poses;
-  Mat67 J;
-
-  Impl(const vpPandaModel &m, const vpRobotPandaSimParams &p) : model(m), params(p) {}
+  Impl(const vpPandaModel &m, const vpRobotPandaSimParams &p)
+    : model(m), params(p), command(model, p.dt, p.singularValueThreshold, p.maxDamping)
+  {
+  }
 
   ~Impl()
   {
@@ -246,7 +229,6 @@ struct vpRobotPandaSim::Impl {
     mb->updateCollisionObjectWorldTransforms(scratchQ, scratchM);
     world->updateAabbs();
   }
-  void computeTargets(const double *q, Vec7 &targets);
 };
 
 void vpRobotPandaSim::Impl::build()
@@ -357,86 +339,6 @@ void vpRobotPandaSim::Impl::build()
   world->addMultiBodyConstraint(joints.get());
 }
 
-// Steps 1-3 of the class description: command -> joint velocity targets.
-void vpRobotPandaSim::Impl::computeTargets(const double *q, Vec7 &targets)
-{
-  const vpPandaModelData &d = model.data();
-  if (mode == Mode::Joint) {
-    targets = qdotCommand;
-  } else {
-    model.computePoses(q, poses);
-    const Eigen::Vector3d fPe = poses.t[8] + poses.R[8] * flTe;
-    vpPandaModel::computeJacobian(poses, fPe, J);
-    Vec6 fv = twistCommand;
-    if (mode == Mode::EndEffector) {
-      const Eigen::Matrix3d fRe = poses.R[8] * flRe;
-      fv.head<3>() = fRe * twistCommand.head<3>();
-      fv.tail<3>() = fRe * twistCommand.tail<3>();
-    }
-    Mat6 &A = lastA;  // kept for getSmallestSingularValue()
-    A.noalias() = J * J.transpose();
-    converted = true;
-    sigmaMin.reset();
-    // sigma_min^2 = lambda_min(fJe fJe^T). The damping rule needs it only when sigma_min <
-    // threshold. If A - (1 + 1e-6) threshold^2 I (minus a rounding allowance) has a Cholesky
-    // factorization, it is positive definite, so lambda_min(A) > threshold^2 beyond any rounding
-    // of the eigen-solve (~1e-16 ||A||): no damping, exactly as the rule below gives, without
-    // the 6x6 eigen-solve (its cost, 1.3 us, was most of the conversion's). Otherwise the
-    // eigen-solve decides, as before. (Fixed-size root-free Cholesky of vpSimLinalg6.h: Eigen::LLT's
-    // test at a fraction of its cost; A = B + c I with c > 0 is then positive definite too, and
-    // its factors solve the system.)
-    const double t2 = params.singularValueThreshold * params.singularValueThreshold;
-    const double shift = (1.0 + 1e-6) * t2 + 1e-13 * A.trace();
-    Mat6 L;
-    Vec6 invD;
-    if (vpSimLinalg::ldlt(A, shift, L, invD) && vpSimLinalg::ldlt(A, 0.0, L, invD)) {
-      nearSingular = false;
-      Vec6 x = fv;
-      vpSimLinalg::ldltSolve(L, invD, x);
-      targets.noalias() = J.transpose() * x;
-    } else {
-      const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(A, Eigen::EigenvaluesOnly).eigenvalues()(0);
-      const double smin = std::sqrt(std::max(0.0, lmin));
-      sigmaMin = smin;
-      double lambda2 = 0.0;
-      nearSingular = smin < params.singularValueThreshold;
-      if (nearSingular) {
-        const double r = smin / params.singularValueThreshold;
-        lambda2 = (1.0 - r * r) * params.maxDamping * params.maxDamping;
-      }
-      Mat6 Ad = A;
-      Ad.diagonal().array() += lambda2;
-      targets.noalias() = J.transpose() * Ad.ldlt().solve(fv);
-    }
-  }
-  // Joint velocity limits: scale the whole vector.
-  double s = 1.0;
-  for (int i = 0; i < 7; ++i) {
-    const double a = std::fabs(targets(i));
-    if (a > d.qdotMax[i])
-      s = std::min(s, d.qdotMax[i] / a);
-  }
-  if (!std::isfinite(targets.sum()))
-    throw vpSimException(vpSimException::badState, "vpRobotPandaSim: non-finite joint velocity command");
-  targets *= s;
-  lastScale = s * (mode == Mode::Joint ? 1.0 : cartesianScale);
-  // Joint position limits: block the joint at its limit.
-  limitReached.reset();
-  const double dt = params.dt;
-  for (int i = 0; i < 7; ++i) {
-    // Largest speed toward the limit from which the joint can stop at it with its maximum
-    // deceleration qddot_max (v^2 = 2 a distance), and never more than the distance in one step.
-    const double dUp = std::max(0.0, d.qMax[i] - q[i]), dDown = std::max(0.0, q[i] - d.qMin[i]);
-    const double hi = std::min(std::sqrt(2.0 * d.qddotMax[i] * dUp), dUp / dt);
-    const double lo = -std::min(std::sqrt(2.0 * d.qddotMax[i] * dDown), dDown / dt);
-    if (targets(i) > hi || targets(i) < lo) {
-      targets(i) = std::clamp(targets(i), lo, hi);
-      if (!limitReached)
-        limitReached = i;
-    }
-  }
-}
-
 vpRobotPandaSim::vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSimParams &params)
   : m_impl(std::make_unique<Impl>(model, params))
 {
@@ -478,12 +380,7 @@ void vpRobotPandaSim::init()
   vpRobot::setRobotState(vpRobot::STATE_STOP);
 }
 
-void vpRobotPandaSim::stopCommand()
-{
-  m_impl->mode = Impl::Mode::Joint;
-  m_impl->qdotCommand.setZero();
-  m_impl->cartesianScale = 1.0;
-}
+void vpRobotPandaSim::stopCommand() { m_impl->command.stop(); }
 
 vpRobot::vpRobotStateType vpRobotPandaSim::setRobotState(const vpRobot::vpRobotStateType newState)
 {
@@ -541,9 +438,8 @@ void vpRobotPandaSim::setPosition(const vpColVector &q)
     m_impl->mb->setJointPos(i, q[i]);
     m_impl->mb->setJointVel(i, 0.0);
   }
-  m_impl->mode = Impl::Mode::Joint;
-  m_impl->qdotCommand.setZero();
-  m_impl->limitReached.reset();
+  m_impl->command.stop();
+  m_impl->command.clearJointLimit();
   m_impl->updateTransforms();
   m_impl->qDisplacementRef = q;
 }
@@ -609,6 +505,7 @@ void vpRobotPandaSim::set_flMe(const vpHomogeneousMatrix &flMe)
       m_impl->flRe(i, j) = flMe[i][j];
     m_impl->flTe(i) = flMe[i][3];
   }
+  m_impl->command.set_flMe(flMe);
 }
 
 const vpHomogeneousMatrix &vpRobotPandaSim::get_flMe() const { return m_impl->flMe; }
@@ -622,10 +519,7 @@ void vpRobotPandaSim::setVelocity(const vpRobot::vpControlFrameType frame, const
   switch (frame) {
   case vpRobot::JOINT_STATE:
     checkFinite(vel, 7, "vpRobotPandaSim::setVelocity(JOINT_STATE) qdot");
-    for (int i = 0; i < 7; ++i)
-      I.qdotCommand(i) = vel[static_cast<unsigned>(i)];
-    I.mode = Impl::Mode::Joint;
-    I.cartesianScale = 1.0;
+    I.command.setJointVelocity(vel.data);
     break;
   case vpRobot::END_EFFECTOR_FRAME:
   case vpRobot::TOOL_FRAME:
@@ -636,36 +530,31 @@ void vpRobotPandaSim::setVelocity(const vpRobot::vpControlFrameType frame, const
     Vec6 v;
     for (int i = 0; i < 6; ++i)
       v(i) = vel[static_cast<unsigned>(i)];
-    const double nv = v.head<3>().norm(), nw = v.tail<3>().norm();
-    double s = 1.0;
-    if (nv > vMax)
-      s = std::min(s, vMax / nv);
-    if (nw > wMax)
-      s = std::min(s, wMax / nw);
-    I.twistCommand = s * v;
+    const double s = vpPandaCommandResolver::twistScale(v.data(), vMax, wMax);
+    Vec6 twist = s * v;
     if (frame == vpRobot::TOOL_FRAME) {
       // The twist of F_C in F_C as the twist of F_E in F_E: eVc v_c (F_C is fixed on F_E).
       const vpVelocityTwistMatrix eVc(I.eMc);
       for (int r = 0; r < 6; ++r) {
-        I.twistCommand(r) = 0.0;
+        twist(r) = 0.0;
         for (int c = 0; c < 6; ++c)
-          I.twistCommand(r) += eVc[static_cast<unsigned>(r)][static_cast<unsigned>(c)] * s * v(c);
+          twist(r) += eVc[static_cast<unsigned>(r)][static_cast<unsigned>(c)] * s * v(c);
       }
     }
-    I.cartesianScale = s;
-    I.mode = (frame == vpRobot::REFERENCE_FRAME) ? Impl::Mode::Reference : Impl::Mode::EndEffector;
+    I.command.setTwist(frame == vpRobot::REFERENCE_FRAME ? vpPandaCommandResolver::Frame::Reference
+                                                         : vpPandaCommandResolver::Frame::EndEffector,
+                       twist, s);
     break;
   }
   default:
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setVelocity: frame " + std::to_string(static_cast<int>(frame)) +
                                                            " not supported (JOINT_STATE, END_EFFECTOR_FRAME, TOOL_FRAME, REFERENCE_FRAME)");
   }
-  I.lastScale = I.cartesianScale;
   if (I.samplingSteps > 0)
     step(I.samplingSteps);
 }
 
-double vpRobotPandaSim::getCommandScale() const { return m_impl->lastScale; }
+double vpRobotPandaSim::getCommandScale() const { return m_impl->command.getCommandScale(); }
 
 vpColVector vpRobotPandaSim::getJointVelocityCommand() const
 {
@@ -680,7 +569,7 @@ void vpRobotPandaSim::step()
   Impl &I = *m_impl;
   double q[7];
   I.readJoints(q, nullptr);
-  I.computeTargets(q, I.lastTargets);
+  I.command.resolve(q, I.lastTargets);
   for (int i = 0; i < 7; ++i)
     I.joints->setVelocityTarget(i, I.lastTargets(i));
   I.world->stepSimulation(I.params.dt, 0, I.params.dt);
@@ -812,24 +701,14 @@ vpColVector vpRobotPandaSim::getMotorTorques() const
   return tau;
 }
 
-std::optional<int> vpRobotPandaSim::jointLimitReached() const { return m_impl->limitReached; }
+std::optional<int> vpRobotPandaSim::jointLimitReached() const { return m_impl->command.jointLimitReached(); }
 unsigned long long vpRobotPandaSim::getSolverFallbackCount() const
 {
   return m_impl->mlcp ? static_cast<unsigned long long>(m_impl->mlcp->getNumFallbacks()) : 0ULL;
 }
 
-std::optional<double> vpRobotPandaSim::getSmallestSingularValue() const
-{
-  const Impl &I = *m_impl;
-  if (!I.converted)
-    return std::nullopt;
-  if (!I.sigmaMin) {
-    const double lmin = Eigen::SelfAdjointEigenSolver<Mat6>(I.lastA, Eigen::EigenvaluesOnly).eigenvalues()(0);
-    I.sigmaMin = std::sqrt(std::max(0.0, lmin));
-  }
-  return I.sigmaMin;
-}
-bool vpRobotPandaSim::isNearSingularity() const { return m_impl->nearSingular; }
+std::optional<double> vpRobotPandaSim::getSmallestSingularValue() const { return m_impl->command.getSmallestSingularValue(); }
+bool vpRobotPandaSim::isNearSingularity() const { return m_impl->command.isNearSingularity(); }
 
 std::vector<vpHomogeneousMatrix> vpRobotPandaSim::getBulletLinkPoses() const
 {

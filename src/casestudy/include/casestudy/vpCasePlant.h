@@ -8,6 +8,8 @@
     exact SE(3) exponential of the twist), which separates what the law does from what the robot does.
   Both use the same board, the same sensor model (vpSimProximitySensors: noise, sampling, latency,
   seed) and the same physics step, so the sensors are sampled at the same instants.
+  A plant outside the library (another engine driving the same arm) implements the interface and
+  is given to vpClosedLoop by a vpCasePlantFactory.
 */
 #pragma once
 
@@ -71,7 +73,6 @@ public:
   static std::unique_ptr<vpCasePlant> make(vpCasePlantKind kind, const vpCaseScene &scene, const vpProximityArray &trueArray,
                                            std::function<void(const vpRobotPandaSim &)> onPhysicsStep = {});
 
-  virtual vpCasePlantKind kind() const = 0;
   virtual const vpSimSensorPlatform &platform() const = 0;
   vpSimProximitySensors &sensors() { return m_sensors; }
   double time() const { return platform().getTime(); }

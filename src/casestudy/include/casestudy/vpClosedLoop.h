@@ -7,11 +7,18 @@
 */
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpCasePlant.h>
 #include <casestudy/vpCaseRunner.h>
+
+class vpCaseScene;
+
+/*! Makes the plant of a run from its scene and its true array (what vpCasePlant::make is given):
+    a plant outside the library, e.g. another physics engine driving the same arm. */
+using vpCasePlantFactory = std::function<std::unique_ptr<vpCasePlant>(const vpCaseScene &, const vpProximityArray &)>;
 
 /*!
   \class vpClosedLoop
@@ -36,6 +43,10 @@ public:
   /*! \throw vpConfigError when the run cannot be set up physically (initial pose unreachable, a
       sensor that does not see the target at the start): nothing is written then. */
   vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec);
+  /*! The same on the plant \p makePlant makes (when empty: vpCasePlant::make of spec.plant);
+      spec.plant still says how the scene is set up (bullet: the Panda's model and the initial
+      joints by inverse kinematics; kinematic: the end effector's pose alone). */
+  vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec, const vpCasePlantFactory &makePlant);
   ~vpClosedLoop();
   vpClosedLoop(const vpClosedLoop &) = delete;
   vpClosedLoop &operator=(const vpClosedLoop &) = delete;
