@@ -287,16 +287,19 @@ void printSimSummary(const RatioReporter &rep)
                              {"BM_SimControlAndStability/redundant:0", "control law + stability criterion"},
                              {"BM_SimCollisionCheck", "collision check (snapshot + capsules/board)"},
                              {"BM_SimLogRow", "CSV row of the loop (to_chars + write)"}};
-  if (!rep.has(bare)) return;
-  const double b = rep.seconds(bare);
+  const bool hasBare = rep.has(bare);
+  const double b = hasBare ? rep.seconds(bare) : 0.0;
   std::printf("\n---- pieces of a 1 kHz physics step, each timed alone (CPU time; direct MLCP solver) ----\n"
               "(the headline ratio is the real runner against the replay of its own motion, below: the bare\n"
               " step's cost depends on the motion, so the pieces and the loop step are not held against it)\n");
-  std::printf("%-48s %9.2f us  (100 %%)\n", "bare Bullet step (same arm, motors, limits)", b * 1e6);
-  auto line = [&](const char *what, double sec) {
-    std::printf("%-48s %9.2f us  (%6.1f %% of the bare step)\n", what, sec * 1e6, 100.0 * sec / b);
+  if (hasBare) std::printf("%-48s %9.2f us  (100 %%)\n", "bare Bullet step (same arm, motors, limits)", b * 1e6);
+  auto line = [&](const char *what, double sec) {  // the share of the bare step only when it ran
+    if (hasBare)
+      std::printf("%-48s %9.2f us  (%6.1f %% of the bare step)\n", what, sec * 1e6, 100.0 * sec / b);
+    else
+      std::printf("%-48s %9.2f us\n", what, sec * 1e6);
   };
-  if (rep.has(joint)) line("robot.step() - bare step (joint command)", rep.seconds(joint) - b);
+  if (hasBare && rep.has(joint)) line("robot.step() - bare step (joint command)", rep.seconds(joint) - b);
   if (rep.has(joint) && rep.has(cart))
     line("robot.step() Cartesian - joint command", rep.seconds(cart) - rep.seconds(joint));
   for (const auto &p : pieces)
