@@ -34,8 +34,8 @@
 class vpPandaCommandResolver
 {
 public:
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;  //!< a twist (v, omega)
+  using Vec7 = Eigen::Matrix<double, 7, 1>;  //!< joint velocities
   /*! The frame of the held command. */
   enum class Frame { Joint, EndEffector, Reference };
 
