@@ -127,7 +127,7 @@ struct vpRobotPandaSimParams {
   period of simulated time. Sensors with a latency or a sampling period shorter than T need an
   update after every physics step: drive those with T = 0 and step().
 
-  Low-level control (one physics step, step()):
+  Low-level control (one physics step, step(); steps 1-3 are vpPandaCommandResolver's, Bullet-free):
   1. the stored command is turned into joint velocities qdot*: JOINT_STATE directly; for
      END_EFFECTOR_FRAME / TOOL_FRAME / REFERENCE_FRAME the twist (a TOOL_FRAME twist is first
      expressed as the twist of F_E in F_E, eVc v_c, once per command) is mapped to F_0 and solved
