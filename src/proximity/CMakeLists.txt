@@ -9,6 +9,7 @@ add_library(proximity
   vpServoProximity.cpp
   vpProximityStability.cpp
   vpProximityPlaneEstimator.cpp
+  vpProximityCertificate.cpp
 )
 add_library(visp_proximity::proximity ALIAS proximity)
 set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity
@@ -18,5 +19,11 @@ target_include_directories(proximity PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(proximity PUBLIC visp_core visp_visual_features visp_vs Eigen3::Eigen)
 vpprox_set_warnings(proximity)
+# Boost.Interval (header-only, private: no installed header includes it) for the certificates'
+# outward-rounded interval arithmetic; -frounding-math keeps the optimiser from moving arithmetic
+# across the rounding-mode switches.
+find_package(Boost 1.71 REQUIRED)
+target_include_directories(proximity SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+set_source_files_properties(vpProximityCertificate.cpp PROPERTIES COMPILE_OPTIONS "-frounding-math")
 install(TARGETS proximity EXPORT visp_proximity_proximityTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -9,6 +9,7 @@ vpprox_add_gtest(test_proximity_noalloc SOURCES testServoNoAlloc.cpp LIBS proxim
 if(VPPROX_SANITIZE)
   target_compile_definitions(test_proximity_noalloc PRIVATE VPPROX_NO_MALLOC_HOOK)  # ASan owns malloc
 endif()
+vpprox_add_gtest(test_proximity_certificate SOURCES testProximityCertificate.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_kernel SOURCES testProximityKernel.cpp LIBS proximity)
 vpprox_add_gtest(test_proximity_plane_estimator SOURCES testProximityPlaneEstimator.cpp LIBS proximity)
 if(VPPROX_SANITIZE)
