@@ -6,6 +6,9 @@
 */
 #pragma once
 
+#include <array>
+#include <complex>
+
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 
@@ -34,6 +37,11 @@ struct vpStabilityResult {
   vpColVector O;       //!< Gershgorin centres, eq. (17)
   vpColVector rho;     //!< Gershgorin radii, eq. (17)
   double criterion{};  //!< min(O_i - rho_i), eq. (18); > 0 is sufficient for M > 0
+  /*! The eigenvalues of M, by increasing real part (a complex pair: negative imaginary part
+      first). At the desired pose, e' = -lambda M e is locally exponentially stable iff all have
+      Re > 0; the error then decays at the rate lambda * minReEig. */
+  std::array<std::complex<double>, 3> eigenvalues{};
+  double minReEig{};  //!< min_i Re(eigenvalue_i of M)
 };
 
 /*!
@@ -46,14 +54,15 @@ class vpProximityStability
 public:
   /*! Outcome of evaluate(). */
   enum Status {
-    OK,                        //!< M, the Gershgorin analysis and lambda_m written
+    OK,                        //!< M, the Gershgorin analysis, lambda_m and the spectrum of M written
     TRUE_SINGULAR,             //!< true L_e singular: |l| of eq. (21) below kMinRelativeL * l_scale (lTrue, lTrueScale)
     ESTIMATED_SINGULAR,        //!< estimated L^_e singular (eq. (21), lEst)
     TRUE_NOT_FACING,           //!< a true sensor axis does not face the true plane (badSensor)
     ESTIMATED_NOT_FACING,      //!< an estimated sensor axis does not face the estimated plane (badSensor)
     TRUE_INVALID_NORMAL,       //!< n_T not finite or not unit (kNormalUnitTolerance)
     ESTIMATED_INVALID_NORMAL,  //!< n^_T not finite or not unit
-    NON_FINITE,                //!< a reading (badSensor) or an entry of M is not finite
+    NON_FINITE,                //!< a reading (badSensor) or an entry of M is not finite (or, never seen, the
+                               //!< eigenvalue iteration did not converge: spectrum NaN)
     BAD_DIMENSION              //!< readings not of size N, normals not of size 3
   };
   /*! The name of \p s ("OK", "TRUE_SINGULAR", ...), for messages and logs. */
@@ -67,9 +76,11 @@ public:
       \param inverseUsed the 6x3 inverse the law used at this step (vpServoProximity::inverse(), or
       getCartesianInverse() after a joint-space step), so that the law's work is not redone;
       \param ws the workspace written (no allocation once it exists).
-      Fills \p ws (trueReduced, Ltrue, lTrue, lTrueScale, M, analysis; badSensor on a sensor fault)
-      and returns its status (also ws.status). The operations are those of the runner's criterion:
-      reduce (eq. (8)/(11)), the eq. (21) test, L_e (eq. (7)/(10)), M = L_e inverseUsed, gershgorin. */
+      Fills \p ws (trueReduced, Ltrue, lTrue, lTrueScale, M, analysis, spectrum; badSensor on a
+      sensor fault) and returns its status (also ws.status). The operations are those of the
+      runner's criterion: reduce (eq. (8)/(11)), the eq. (21) test, L_e (eq. (7)/(10)),
+      M = L_e inverseUsed, gershgorin, and the eigenvalues of M (Eigen's fixed-size EigenSolver,
+      eigenvalues only). */
   static Status evaluate(const vpProximityArray &trueArray, const vpColVector &deltaTrue, const vpColVector &nTrue,
                          const vpProximity::Mat63 &inverseUsed, vpProximityStabilityWorkspace &ws);
   /*! Same with the inverse of the task \p task's last Cartesian step (task.inverse()). */
@@ -88,7 +99,8 @@ public:
   static vpMatrix closedLoopClassical(const vpProximityModel &trueModel, const vpProximityModel &estimated);
   /*! M_n = L L^-^ (eq. (29)): new law. */
   static vpMatrix closedLoopNew(const vpProximityModel &trueModel, const vpProximityModel &estimated);
-  /*! Symmetric part, lambda_m (eq. (16)), O_i, rho_i (eq. (17)), min(O_i - rho_i) (eq. (18)). */
+  /*! Symmetric part, lambda_m (eq. (16)), O_i, rho_i (eq. (17)), min(O_i - rho_i) (eq. (18)), and
+      the eigenvalues of M with their minimal real part. */
   static vpStabilityResult analyse(const vpMatrix &M);
 
   /*! Closed-form decomposition M_p = A_p + B_p, eq. (30)-(32) (entries as derived in eq. (40)). */
@@ -110,7 +122,7 @@ public:
   vpProximityStabilityWorkspace ws;                       // once
   task.computeControlLaw(delta, nhat_T, v);                // the law on the estimated model
   if (vpProximityStability::evaluate(trueArray, deltaTrue, n_T, task, ws) == vpProximityStability::OK)
-    log(ws.criterion(), ws.lambdaMin());                   // eq. (18), eq. (16)
+    log(ws.criterion(), ws.lambdaMin(), ws.minReEig());    // eq. (18), eq. (16), spectrum of M
   \endcode
 */
 struct vpProximityStabilityWorkspace {
@@ -125,8 +137,12 @@ struct vpProximityStabilityWorkspace {
   double lEst{0.0};                                               //!< l^ (eq. (20), full evaluate only)
   vpProximity::Mat3 M{vpProximity::Mat3::Zero()};                 //!< closed-loop matrix (eq. (14), (28)/(29))
   vpProximity::Gershgorin analysis;                               //!< Msym, O_i, rho_i, criterion, lambda_m (eq. (16)-(18))
+  vpProximity::Spectrum spectrum;                                 //!< eigenvalues of M (sorted) and min Re
   int badSensor{-1};                                              //!< sensor at fault (0-based), -1 if none
 
   double criterion() const { return analysis.criterion; }  //!< min(O_i - rho_i), eq. (18)
   double lambdaMin() const { return analysis.lambdaMin; }  //!< minimal eigenvalue of Msym, eq. (16)
+  double minReEig() const { return spectrum.minRe; }       //!< min Re(eigenvalue of M): > 0 at the goal iff locally stable
+  /*! The eigenvalues of M, by increasing real part (a complex pair: negative imaginary part first). */
+  const std::array<std::complex<double>, 3> &eigenvalues() const { return spectrum.eigenvalues; }
 };

@@ -12,6 +12,9 @@
 */
 #pragma once
 
+#include <array>
+#include <complex>
+
 #include <Eigen/Core>
 
 /*! Fixed-size types, thresholds and plain data of the servo library (every vector in F_E). */
@@ -89,5 +92,14 @@ struct Gershgorin {
   Vec3 rho{Vec3::Zero()};   //!< radii, eq. (17)
   double criterion{0.0};    //!< min(O_i - rho_i), eq. (18)
   double lambdaMin{0.0};    //!< minimal eigenvalue of Msym, eq. (16)
+};
+/*! The spectrum of a closed-loop matrix M (eq. (14)): e' = -lambda M e is locally exponentially
+    stable at a point where M is evaluated iff every eigenvalue of M there has a positive real
+    part, and its error then decays at the rate lambda * minRe. */
+struct Spectrum {
+  /*! The three eigenvalues of M, sorted by increasing real part (a complex pair: negative
+      imaginary part first). */
+  std::array<std::complex<double>, 3> eigenvalues{};
+  double minRe{0.0};  //!< min_i Re(eigenvalue_i)
 };
 }  // namespace vpProximity

@@ -88,6 +88,7 @@ vpCasePrediction vpPredictCase(const vpCaseConfig &cfg, int caseId, const std::s
     if (r) {
       (pose == vpCasePose::initial ? out.criterionInitial : out.criterionDesired) = r->criterion;
       (pose == vpCasePose::initial ? out.lambdaMinInitial : out.lambdaMinDesired) = r->lambdaMin;
+      (pose == vpCasePose::initial ? out.minReEigInitial : out.minReEigDesired) = r->minReEig;
     } else {
       out.message += (out.message.empty() ? "" : "; ") + std::string("no prediction at the ") + name + " pose: " + why;
     }

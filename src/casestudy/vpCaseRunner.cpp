@@ -34,7 +34,7 @@ void writeSummary(const std::string &path, const std::vector<vpRunResult> &resul
   // The whole summary is built, then written through vpAtomicFile: it appears complete under its
   // name, or not at all (vpWriteError naming the file).
   std::string text = "case,array,law,status,final_error_true_m,time_to_converge_s,min_criterion,min_lambda_min,"
-                     "initial_error_true_m,t_end_s,steps,message\n";
+                     "min_min_re_eig,initial_error_true_m,t_end_s,steps,message\n";
   char buf[64];
   auto num = [&](double x) {
     std::snprintf(buf, sizeof(buf), "%.9g", x);
@@ -51,6 +51,7 @@ void writeSummary(const std::string &path, const std::vector<vpRunResult> &resul
     text += std::to_string(r.spec.caseId) + ',' + r.spec.array + ',' + toString(r.spec.law) + ',' + toString(r.status) +
             ',' + measured(r, r.finalErrorTrue) + ',' + (r.timeToConverge ? num(*r.timeToConverge) : std::string()) +
             ',' + measured(r, r.minCriterion) + ',' + measured(r, r.minLambdaMin) + ',' +
+            measured(r, r.minMinReEig) + ',' +
             measured(r, r.initialErrorTrue) + ',' + num(r.tEnd) + ',' + std::to_string(r.steps) + ',' + msg + '\n';
   }
   vpAtomicFile f(path);

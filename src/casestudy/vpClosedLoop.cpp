@@ -170,6 +170,7 @@ vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : m(s
   I.videoEvery = std::max(1, static_cast<int>(std::lround(1.0 / (spec.videoFps * cfg.control.period_s))));
   I.res.minCriterion = std::numeric_limits<double>::infinity();
   I.res.minLambdaMin = std::numeric_limits<double>::infinity();
+  I.res.minMinReEig = std::numeric_limits<double>::infinity();
 }
 
 vpClosedLoop::~vpClosedLoop() = default;
@@ -283,6 +284,7 @@ bool vpClosedLoop::Impl::controlStep()
   row[c++] = vpCaseNormalEstimate::angleDeg(nT, nHat);
   row[c++] = stab.criterion();
   row[c++] = stab.lambdaMin();
+  row[c++] = stab.minReEig();
   if (plant->hasJoints())
     for (int i = 0; i < 7; ++i) row[c++] = q[i];
   for (int i = 0; i < 3; ++i) row[c++] = fMe[i][3];
@@ -306,6 +308,7 @@ bool vpClosedLoop::Impl::controlStep()
   }
   res.minCriterion = std::min(res.minCriterion, stab.criterion());
   res.minLambdaMin = std::min(res.minLambdaMin, stab.lambdaMin());
+  res.minMinReEig = std::min(res.minMinReEig, stab.minReEig());
   if (eTrue.cwiseAbs().maxCoeff() >= cfg.stop.convergence_threshold_m) lastAbove = t;
   if (video && k % videoEvery == 0) {
     snapshot();
@@ -386,7 +389,7 @@ vpRunResult vpClosedLoop::finish()
     res.message = held ? "noise-free task error below threshold for the last hold time" : "duration elapsed";
   }
   if (res.steps > 0 && I.lastAbove < res.tEnd) res.timeToConverge = I.lastAbove + I.cfg.control.period_s;
-  if (res.steps == 0) res.minCriterion = res.minLambdaMin = 0.0;
+  if (res.steps == 0) res.minCriterion = res.minLambdaMin = res.minMinReEig = 0.0;
   if (!I.spec.snapshotPrefix.empty()) {
     I.plant->sensors().output(I.plant->time());
     I.snapshot();

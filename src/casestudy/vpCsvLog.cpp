@@ -75,7 +75,9 @@ std::vector<std::string> vpCsvLog::runColumns(int nSensors, bool withJoints)
   for (const char *k : {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"}) c.push_back(k);
   for (int i = 1; i <= nSensors; ++i) c.push_back("delta_" + std::to_string(i));
   for (int i = 1; i <= nSensors; ++i) c.push_back("delta_true_" + std::to_string(i));
-  for (const char *k : {"n_x", "n_y", "n_z", "nhat_x", "nhat_y", "nhat_z", "normal_error_deg", "criterion", "lambda_min"}) c.push_back(k);
+  for (const char *k : {"n_x", "n_y", "n_z", "nhat_x", "nhat_y", "nhat_z", "normal_error_deg", "criterion", "lambda_min",
+                        "min_re_eig"})
+    c.push_back(k);
   if (withJoints)
     for (int i = 1; i <= 7; ++i) c.push_back("q_" + std::to_string(i));
   for (const char *k : {"p_x", "p_y", "p_z", "tu_x", "tu_y", "tu_z"}) c.push_back(k);

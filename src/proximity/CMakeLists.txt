@@ -9,6 +9,7 @@ add_library(proximity
   vpServoProximity.cpp
   vpProximityStability.cpp
   vpProximityPlaneEstimator.cpp
+  vpProximityPlaneDynamics.cpp
 )
 add_library(visp_proximity::proximity ALIAS proximity)
 set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity

@@ -3,7 +3,9 @@
 // Every quantity is expressed in F_E. Indices i+ / i- are circular on {0, 1, 2}.
 #include "vpProximityKernel.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include <Eigen/Eigenvalues>
@@ -331,5 +333,30 @@ void gershgorin(const Mat3 &M, Gershgorin &out)
   Eigen::SelfAdjointEigenSolver<Mat3> es;
   es.computeDirect(out.Msym, Eigen::EigenvaluesOnly);
   out.lambdaMin = es.eigenvalues().minCoeff();
+}
+
+bool spectrum(const Mat3 &M, Spectrum &out)
+{
+  if (!M.allFinite()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out.eigenvalues.fill({nan, nan});
+    out.minRe = nan;
+    return false;
+  }
+  Eigen::EigenSolver<Mat3> es;
+  es.compute(M, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out.eigenvalues.fill({nan, nan});
+    out.minRe = nan;
+    return false;
+  }
+  for (int i = 0; i < 3; ++i)
+    out.eigenvalues[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+  std::sort(out.eigenvalues.begin(), out.eigenvalues.end(), [](const std::complex<double> &a, const std::complex<double> &b) {
+    return a.real() < b.real() || (a.real() == b.real() && a.imag() < b.imag());
+  });
+  out.minRe = out.eigenvalues[0].real();
+  return true;
 }
 }  // namespace vpProximityKernel

@@ -32,6 +32,7 @@ using vpProximity::Mat3N;
 using vpProximity::Mat6;
 using vpProximity::Mat63;
 using vpProximity::Reduced;
+using vpProximity::Spectrum;
 using vpProximity::Step;
 using vpProximity::Vec3;
 using vpProximity::Vec6;
@@ -110,4 +111,11 @@ Status controlStep(const Geometry &g, const double *at, const double *delta, con
     criterion = min(O_i - rho_i), lambdaMin by Eigen's closed-form 3x3 symmetric solver
     (SelfAdjointEigenSolver::computeDirect). Fixed size, no allocation. */
 void gershgorin(const Mat3 &M, Gershgorin &out);
+
+/*! The eigenvalues of the (non-symmetric) M and their minimal real part, by Eigen's fixed-size
+    EigenSolver<Matrix3d> (Hessenberg reduction and shifted real Schur QR: backward stable, so a
+    multiple eigenvalue of a normal M, e.g. M = I, keeps full accuracy, which the roots of the
+    characteristic polynomial would not). Eigenvalues only, on the stack: no allocation. Returns
+    false (and NaN in \p out) when M is not finite or the QR iteration does not converge. */
+bool spectrum(const Mat3 &M, Spectrum &out);
 }  // namespace vpProximityKernel

@@ -102,6 +102,10 @@ vpStabilityResult fromKernel(const K::Mat3 &M, const K::Gershgorin &g)
     r.rho[i] = g.rho(i);
   }
   r.criterion = g.criterion;
+  K::Spectrum sp;
+  K::spectrum(M, sp);  // M finite here (analyse() checks it; the closed forms of finite models)
+  r.eigenvalues = sp.eigenvalues;
+  r.minReEig = sp.minRe;
   return r;
 }
 
@@ -384,7 +388,8 @@ S trueModel(const vpProximityArray &trueArray, const vpColVector &deltaTrue, con
   return S::OK;
 }
 
-// M = L_e(true) times the inverse used (eq. (14), (28)-(29)), and its Gershgorin analysis (eq. (16)-(18)).
+// M = L_e(true) times the inverse used (eq. (14), (28)-(29)), its Gershgorin analysis (eq. (16)-(18))
+// and its eigenvalues (local exponential stability at the goal iff all have Re > 0).
 S closeLoop(const K::Mat63 &inverseUsed, vpProximityStabilityWorkspace &ws)
 {
   const K::Mat3 M = ws.Ltrue * inverseUsed;
@@ -392,6 +397,8 @@ S closeLoop(const K::Mat63 &inverseUsed, vpProximityStabilityWorkspace &ws)
   if (!M.allFinite())
     return S::NON_FINITE;
   K::gershgorin(M, ws.analysis);
+  if (!K::spectrum(M, ws.spectrum))
+    return S::NON_FINITE;
   return S::OK;
 }
 }  // namespace

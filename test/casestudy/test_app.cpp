@@ -49,7 +49,7 @@ using vpprox_test::Table;
 Table readTable(const fs::path &path) { return vpprox_test::readTable(path.string()); }
 
 const std::string kSummaryHeader = "case,array,law,status,final_error_true_m,time_to_converge_s,min_criterion,"
-                                   "min_lambda_min,initial_error_true_m,t_end_s,steps,message";
+                                   "min_lambda_min,min_min_re_eig,initial_error_true_m,t_end_s,steps,message";
 
 // Every summary row agrees with its CSV: steps = rows, t_end = last t, all CSV fields numbers.
 void expectSummaryMatchesCsvs(const fs::path &dir)

@@ -144,13 +144,15 @@ void expectCsvMatchesResult(const Csv &c, const vpRunResult &res, const vpCaseCo
   EXPECT_DOUBLE_EQ(res.tEnd, c.rows.back()[0]);
   EXPECT_NEAR(res.finalErrorTrue, eTrueNorm(c, c.rows.size() - 1), 1e-12);
   EXPECT_NEAR(res.initialErrorTrue, eTrueNorm(c, 0), 1e-12);
-  double minCrit = INFINITY, minLam = INFINITY;
+  double minCrit = INFINITY, minLam = INFINITY, minRe = INFINITY;
   for (std::size_t r = 0; r < c.rows.size(); ++r) {
     minCrit = std::min(minCrit, c.at(r, "criterion"));
     minLam = std::min(minLam, c.at(r, "lambda_min"));
+    minRe = std::min(minRe, c.at(r, "min_re_eig"));
   }
   EXPECT_NEAR(res.minCriterion, minCrit, 1e-12);
   EXPECT_NEAR(res.minLambdaMin, minLam, 1e-12);
+  EXPECT_NEAR(res.minMinReEig, minRe, 1e-12);
 }
 
 std::string contractHeader(int n)
@@ -160,10 +162,10 @@ std::string contractHeader(int n)
   if (n == 3)
     return "t,e_1,e_2,e_3,e_true_1,e_true_2,e_true_3,v_x,v_y,v_z,w_x,w_y,w_z,delta_1,delta_2,delta_3,"
            "delta_true_1,delta_true_2,delta_true_3,n_x,n_y,n_z,nhat_x,nhat_y,nhat_z,normal_error_deg,"
-           "criterion,lambda_min,q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
+           "criterion,lambda_min,min_re_eig,q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
   return "t,e_1,e_2,e_3,e_true_1,e_true_2,e_true_3,v_x,v_y,v_z,w_x,w_y,w_z,delta_1,delta_2,delta_3,delta_4,"
          "delta_true_1,delta_true_2,delta_true_3,delta_true_4,n_x,n_y,n_z,nhat_x,nhat_y,nhat_z,"
-         "normal_error_deg,criterion,lambda_min,q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
+         "normal_error_deg,criterion,lambda_min,min_re_eig,q_1,q_2,q_3,q_4,q_5,q_6,q_7,p_x,p_y,p_z,tu_x,tu_y,tu_z";
 }
 
 std::string firstLine(const std::string &path)
@@ -187,8 +189,8 @@ TEST(CaseRunnerCsv, HeaderIsTheReadmeContract)
     if (n <= 4) {
       EXPECT_EQ(h, contractHeader(n));
     }
-    EXPECT_EQ(vpCsvLog::runColumns(n).size(), static_cast<std::size_t>(1 + 3 + 3 + 6 + 2 * n + 6 + 1 + 2 + 7 + 6));
-    EXPECT_EQ(vpCsvLog::runColumns(n, false).size(), static_cast<std::size_t>(1 + 3 + 3 + 6 + 2 * n + 6 + 1 + 2 + 6))
+    EXPECT_EQ(vpCsvLog::runColumns(n).size(), static_cast<std::size_t>(1 + 3 + 3 + 6 + 2 * n + 6 + 1 + 3 + 7 + 6));
+    EXPECT_EQ(vpCsvLog::runColumns(n, false).size(), static_cast<std::size_t>(1 + 3 + 3 + 6 + 2 * n + 6 + 1 + 3 + 6))
         << "the kinematic plant has no joints";
   }
 }
@@ -263,23 +265,24 @@ TEST(CaseRunnerCsv, SummaryColumnsAndRows)
   const fs::path sum = dir / "summary.csv";
   writeSummary(sum.string(), results);
   EXPECT_EQ(firstLine(sum.string()), "case,array,law,status,final_error_true_m,time_to_converge_s,min_criterion,"
-                                     "min_lambda_min,initial_error_true_m,t_end_s,steps,message");
+                                     "min_lambda_min,min_min_re_eig,initial_error_true_m,t_end_s,steps,message");
   std::ifstream in(sum);
   std::string line;
   std::getline(in, line);
   for (const vpRunResult &r : results) {
     ASSERT_TRUE(std::getline(in, line));
     const std::vector<std::string> f = vpprox_test::splitCsvLine(line);
-    ASSERT_EQ(f.size(), 12u) << line << " (a comma in the message would break the row)";
+    ASSERT_EQ(f.size(), 13u) << line << " (a comma in the message would break the row)";
     EXPECT_EQ(f[0], std::to_string(r.spec.caseId));
     EXPECT_EQ(f[1], r.spec.array);
     EXPECT_EQ(f[2], toString(r.spec.law));
     EXPECT_EQ(f[3], toString(r.status));
     EXPECT_NEAR(std::stod(f[4]), r.finalErrorTrue, 1e-8 * std::max(1.0, r.finalErrorTrue));
     EXPECT_EQ(f[5].empty(), !r.timeToConverge.has_value());
-    EXPECT_NEAR(std::stod(f[9]), r.tEnd, 1e-9);
-    EXPECT_EQ(f[10], std::to_string(r.steps));
-    EXPECT_FALSE(f[11].empty());
+    EXPECT_NEAR(std::stod(f[8]), r.minMinReEig, 1e-8 * std::max(1.0, std::fabs(r.minMinReEig)));
+    EXPECT_NEAR(std::stod(f[10]), r.tEnd, 1e-9);
+    EXPECT_EQ(f[11], std::to_string(r.steps));
+    EXPECT_FALSE(f[12].empty());
   }
   EXPECT_FALSE(std::getline(in, line)) << "one row per run";
 }

@@ -1,13 +1,20 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // Stability analysis (section III): closed forms (30)-(38) against the direct products (28)-(29),
-// perfect model, exact normal (39), Gershgorin closed forms against the generic analysis.
+// perfect model, exact normal (39), Gershgorin closed forms against the generic analysis, the
+// spectrum of M against an independent solver and against the closed loop's decay rate.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <complex>
+#include <cstdio>
 #include <limits>
 #include <random>
 
+#include <Eigen/Eigenvalues>
+
 #include <visp_proximity/vpProximityException.h>
+#include <visp_proximity/vpProximityPlaneDynamics.h>
 #include <visp_proximity/vpProximityStability.h>
 #include "vpProximityKernel.h"
 
@@ -380,4 +387,229 @@ TEST(ProximityStability, ModelOwnsItsArray)
   const vpProximityArray a = vpProximityArray::paperMinimal();
   const vpProximityArray b = a;
   EXPECT_EQ(&a.geometry(), &b.geometry());  // shared, not copied
+}
+
+// ---------------------------------------------------------------- the spectrum of M
+namespace
+{
+// The eigenvalues of M by an independent route: Eigen's ComplexEigenSolver (complex Schur form
+// of M as a complex matrix), not the real Schur iteration of EigenSolver behind spectrum().
+std::array<std::complex<double>, 3> complexSchurEigenvalues(const vpProximity::Mat3 &M)
+{
+  Eigen::ComplexEigenSolver<Eigen::Matrix3cd> es(M.cast<std::complex<double>>(), false);
+  std::array<std::complex<double>, 3> out;
+  for (int i = 0; i < 3; ++i) out[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+  return out;
+}
+
+// max over ours of the distance to the nearest unused eigenvalue of \p ref (a matching).
+double matchDistance(const std::array<std::complex<double>, 3> &ours, std::array<std::complex<double>, 3> ref)
+{
+  double worst = 0.0;
+  for (const std::complex<double> &z : ours) {
+    std::size_t best = 0;
+    for (std::size_t j = 1; j < ref.size(); ++j)
+      if (std::abs(ref[j] - z) < std::abs(ref[best] - z)) best = j;
+    worst = std::max(worst, std::abs(ref[best] - z));
+    ref[best] = {1e300, 1e300};
+  }
+  return worst;
+}
+
+vpMatrix toVpM(const vpProximity::Mat3 &m)
+{
+  vpMatrix out(3, 3);
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j) out[i][j] = m(static_cast<int>(i), static_cast<int>(j));
+  return out;
+}
+}  // namespace
+
+TEST(ProximityStability, SpectrumAgreesWithAnIndependentSolverAndVieta)
+{
+  std::mt19937 rng(510);
+  std::normal_distribution<double> G(0.0, 1.0);
+  int complexPairs = 0, realTriples = 0;
+  for (int t = 0; t < 2000; ++t) {
+    vpProximity::Mat3 M;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) M(i, j) = G(rng);
+    const vpStabilityResult r = vpProximityStability::analyse(toVpM(M));
+    const double scale = M.norm();
+    // the independent solver
+    ASSERT_LT(matchDistance(r.eigenvalues, complexSchurEigenvalues(M)), 1e-12 * scale) << "trial " << t;
+    // Vieta: trace, sum of the principal 2x2 minors, determinant
+    const std::complex<double> l0 = r.eigenvalues[0], l1 = r.eigenvalues[1], l2 = r.eigenvalues[2];
+    const double c2 = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) + M(0, 0) * M(2, 2) - M(0, 2) * M(2, 0) + M(1, 1) * M(2, 2) -
+                      M(1, 2) * M(2, 1);
+    ASSERT_LT(std::abs(l0 + l1 + l2 - M.trace()), 1e-12 * scale);
+    ASSERT_LT(std::abs(l0 * l1 + l0 * l2 + l1 * l2 - c2), 1e-12 * scale * scale);
+    ASSERT_LT(std::abs(l0 * l1 * l2 - M.determinant()), 1e-12 * scale * scale * scale);
+    // sorted by real part, a complex pair conjugate with the negative imaginary part first
+    ASSERT_LE(l0.real(), l1.real());
+    ASSERT_LE(l1.real(), l2.real());
+    ASSERT_EQ(r.minReEig, l0.real());
+    if (l0.imag() != 0.0 || l1.imag() != 0.0 || l2.imag() != 0.0) {
+      ++complexPairs;
+      // exactly one conjugate pair, adjacent once sorted
+      const int k = l0.imag() != 0.0 ? 0 : 1;
+      ASSERT_EQ(r.eigenvalues[k], std::conj(r.eigenvalues[k + 1])) << "trial " << t;
+      ASSERT_LT(r.eigenvalues[k].imag(), 0.0);
+    } else {
+      ++realTriples;
+    }
+  }
+  // both kinds were exercised (about half of random 3x3 Gaussian matrices have a complex pair)
+  EXPECT_GT(complexPairs, 200);
+  EXPECT_GT(realTriples, 200);
+}
+
+TEST(ProximityStability, SpectrumOfKnownMatrices)
+{
+  // a rotation block: a +- i b and c
+  vpProximity::Mat3 M;
+  M << 0.3, -2.0, 0.0, 2.0, 0.3, 0.0, 0.0, 0.0, 1.5;
+  vpStabilityResult r = vpProximityStability::analyse(toVpM(M));
+  EXPECT_NEAR(r.eigenvalues[0].real(), 0.3, 1e-14);
+  EXPECT_NEAR(r.eigenvalues[0].imag(), -2.0, 1e-14);
+  EXPECT_NEAR(r.eigenvalues[1].imag(), 2.0, 1e-14);
+  EXPECT_NEAR(r.eigenvalues[2].real(), 1.5, 1e-14);
+  EXPECT_NEAR(r.minReEig, 0.3, 1e-14);
+  // a triple eigenvalue of a normal matrix keeps full accuracy (the characteristic polynomial's
+  // roots would be off by ~eps^(1/3) ~ 6e-6): M = Q diag(2, 2, 2) Q^T rounded
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  M = Q * (2.0 * vpProximity::Mat3::Identity()) * Q.transpose();
+  r = vpProximityStability::analyse(toVpM(M));
+  for (const auto &z : r.eigenvalues) EXPECT_LT(std::abs(z - 2.0), 1e-14);
+  // a negative real part: the unstable case
+  M << -0.2, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 3.0;
+  EXPECT_NEAR(vpProximityStability::analyse(toVpM(M)).minReEig, -0.2, 1e-15);
+}
+
+TEST(ProximityStability, EvaluateGivesTheSpectrumOfItsM)
+{
+  std::mt19937 rng(511);
+  for (const auto &a : arrays())
+    for (auto law : {vpServoProximity::CLASSICAL_PSEUDO_INVERSE, vpServoProximity::NEW_GENERALIZED_INVERSE})
+      for (int t = 0; t < 200; ++t) {
+        const Case k = randomCase(a, rng, 20.0);
+        vpProximityStabilityWorkspace ws;
+        ASSERT_EQ(vpProximityStability::evaluate(k.trueArray, k.estArray, k.trueDelta, k.n, k.measDelta, k.nh, law, ws),
+                  vpProximityStability::OK);
+        const auto ref = complexSchurEigenvalues(ws.M);
+        ASSERT_LT(matchDistance(ws.eigenvalues(), ref), 1e-12 * ws.M.norm());
+        ASSERT_EQ(ws.minReEig(), ws.eigenvalues()[0].real());
+        // and the vpMatrix analysis of the same M gives the same numbers
+        const vpStabilityResult r = vpProximityStability::analyse(toVpM(ws.M));
+        ASSERT_EQ(r.minReEig, ws.minReEig());
+      }
+  // the perfect model at any pose: M = I (eq. (39)), eigenvalues 1
+  for (const auto &a : arrays()) {
+    const Config c = randomConfig(a, rng, 30.0);
+    vpProximityStabilityWorkspace ws;
+    ASSERT_EQ(vpProximityStability::evaluate(a, a, c.delta, c.n, c.delta, c.n, vpServoProximity::NEW_GENERALIZED_INVERSE, ws),
+              vpProximityStability::OK);
+    for (const auto &z : ws.eigenvalues()) EXPECT_LT(std::abs(z - 1.0), 1e-12);
+  }
+}
+
+/* The closed loop's measured decay rate near the goal against lambda min Re(eig M*).
+   Minimal array with the extrinsic errors of Table II (alpha +-10 deg, r and d x 1.2), exact
+   normal, noise-free readings, T = 0.01 s, lambda = 0.8, the reduced plane dynamics (equal to the
+   kinematic plant, test_casestudy_dynamics). The start is e(0) = eps w, w the eigenvector of M* of
+   its smallest (real) eigenvalue mu, so the slowest mode is the whole error from the start; the
+   readings are those of the plane through the three hit points m_i = S_i + (delta*_i + eps w_i) n_Si.
+   Linearised, the sampled loop is e_{k+1} = (I - lambda T M*) e_k exactly (the held twist moves the
+   plane exactly; L_e varies along the step only to second order in e), so |e| decays at the
+   discrete rate r_d = -ln(1 - lambda T mu) / T, which differs from the continuous rate lambda mu by
+   lambda T mu / 2 (relative, ~0.4 % here). What remains is second order: the relative size of the
+   nonlinear terms is about |e| / D* <= 1e-4 / 0.2, hence a tolerance of 1e-3 relative on r_d, and
+   lambda T mu / 2 + 1e-3 on lambda mu. The slope is the least-squares slope of log|e| over
+   t in [1, 10] s. */
+TEST(ProximityStability, DecayRateNearTheGoalIsLambdaMinReEig)
+{
+  const vpProximityArray trueArray = vpProximityArray::paperMinimal();
+  std::vector<vpRingExtrinsics> est = trueArray.getExtrinsics();
+  const double dAlpha[3] = {10.0, 10.0, -10.0};
+  for (int i = 0; i < 3; ++i) {
+    est[static_cast<std::size_t>(i)].alpha += vpMath::rad(dAlpha[i]);
+    est[static_cast<std::size_t>(i)].r *= 1.2;
+    est[static_cast<std::size_t>(i)].d *= 1.2;
+  }
+  const vpProximityArray estArray = trueArray.withExtrinsics(est);
+  const vpColVector deltaStar = trueArray.desiredReadings(0.2);
+  const vpColVector nStar = vec3(0.0, 1.0, 0.0);
+  const double lambda = 0.8, T = 0.01, eps = 1e-4;
+  int tested = 0;
+  for (double thetaDeg : {0.0, 10.0, 27.0})
+  for (auto law : {vpServoProximity::CLASSICAL_PSEUDO_INVERSE, vpServoProximity::NEW_GENERALIZED_INVERSE}) {
+    // n^ = R_z(theta) n (ROTATED_TRUE); at theta = 0 both laws have the same M (eq. (39))
+    const double th = vpMath::rad(thetaDeg);
+    const vpColVector nHatStar = vec3(-std::sin(th), std::cos(th), 0.0);
+    vpProximityStabilityWorkspace ws;
+    ASSERT_EQ(vpProximityStability::evaluate(trueArray, estArray, deltaStar, nStar, deltaStar, nHatStar, law, ws),
+              vpProximityStability::OK);
+    Eigen::EigenSolver<vpProximity::Mat3> es(ws.M);
+    int slow = 0;
+    for (int i = 1; i < 3; ++i)
+      if (es.eigenvalues()(i).real() < es.eigenvalues()(slow).real()) slow = i;
+    const std::complex<double> mu = es.eigenvalues()(slow);
+    SCOPED_TRACE(std::string("law ") + (law == vpServoProximity::CLASSICAL_PSEUDO_INVERSE ? "classical" : "new") +
+                 ", theta " + std::to_string(thetaDeg) + " deg, min Re eig M* = " + std::to_string(mu.real()));
+    if (mu.imag() != 0.0) continue;  // the slowest mode must be a real one for a clean exponential
+    ASSERT_NEAR(mu.real(), ws.minReEig(), 1e-12);
+    ASSERT_GT(mu.real(), 0.0);
+    const vpProximity::Vec3 w = es.eigenvectors().col(slow).real().normalized();
+    // the plane through the three hit points of delta* + eps w
+    vpColVector m[3];
+    for (unsigned int i = 0; i < 3; ++i) {
+      const vpThinFieldSensor &s = trueArray.getSensor(i);
+      m[i] = s.getOrigin() + (deltaStar[i] + eps * w(static_cast<int>(i))) * s.getAxis();
+    }
+    vpColVector n = vpColVector::crossProd(m[1] - m[0], m[2] - m[0]).normalize();
+    if (vpColVector::dotProd(n, trueArray.getSensor(0).getAxis()) > 0) n = -n;
+    const vpPlane plane(n[0], n[1], n[2], -vpColVector::dotProd(n, m[0]));
+
+    vpProximityPlaneDynamicsSettings s(trueArray, estArray);
+    s.law = law;
+    s.lambda = lambda;
+    s.period = T;
+    s.duration = 10.0;
+    s.deltaStar = deltaStar;
+    s.theta = th;
+    const vpProximityPlaneDynamics dyn(s);
+    std::vector<double> ts, logs;
+    dyn.simulate(plane, [&](const vpProximityPlaneStep &st) {
+      if (st.t == 0.0) {
+        EXPECT_LT((st.e - eps * w).norm(), 1e-12);
+      }
+      if (st.t >= 1.0 - 1e-9) {
+        ts.push_back(st.t);
+        logs.push_back(std::log(st.e.norm()));
+      }
+    });
+    ASSERT_GT(ts.size(), 800u);
+    double mt = 0, ml = 0;
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      mt += ts[i];
+      ml += logs[i];
+    }
+    mt /= ts.size();
+    ml /= ts.size();
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      num += (ts[i] - mt) * (logs[i] - ml);
+      den += (ts[i] - mt) * (ts[i] - mt);
+    }
+    const double measured = -num / den;
+    const double discrete = -std::log(1.0 - lambda * T * mu.real()) / T, continuous = lambda * mu.real();
+    std::printf("[ measured ] %s law, theta %g deg: eig M* = %.6g, %.6g, %.6g; decay rate %.6g 1/s, discrete "
+                "prediction %.6g, lambda min Re %.6g\n",
+                law == vpServoProximity::CLASSICAL_PSEUDO_INVERSE ? "classical" : "new", thetaDeg, es.eigenvalues()(0).real(),
+                es.eigenvalues()(1).real(), es.eigenvalues()(2).real(), measured, discrete, continuous);
+    EXPECT_NEAR(measured, discrete, 1e-3 * discrete);
+    EXPECT_NEAR(measured, continuous, (lambda * T * mu.real() / 2 + 1e-3) * continuous);
+    ++tested;
+  }
+  EXPECT_GE(tested, 3) << "too few (law, theta) with a real slowest eigenvalue at the goal in this configuration";
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // computeControlLaw(delta, n, v) and the kernel gershgorin() must not allocate on the heap once v
-// has size 6: global operator new is replaced by a counting one in this test binary.
+// has size 6, nor a step of the reduced plane dynamics once its workspace exists: global operator
+// new is replaced by a counting one in this test binary.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,6 +11,7 @@
 #include <new>
 
 #include "vpProximityKernel.h"
+#include <visp_proximity/vpProximityPlaneDynamics.h>
 #include <visp_proximity/vpProximityStability.h>
 #include <visp_proximity/vpServoProximity.h>
 
@@ -97,4 +99,34 @@ TEST(ServoNoAlloc, JointStepSecondaryTasksAndStabilityDoNotAllocate)
       EXPECT_EQ(g_allocs - before, 0) << "allocations in the joint step, the secondary tasks or evaluate()";
       EXPECT_EQ(ws.status, vpProximityStability::OK);
     }
+}
+
+TEST(ServoNoAlloc, PlaneDynamicsStepDoesNotAllocate)
+{
+  VPPROX_REQUIRE_MALLOC_HOOK();
+  using S = vpProximityPlaneDynamicsSettings;
+  for (const auto &a : {vpProximityArray::paperMinimal(), vpProximityArray::paperRedundant()})
+    for (auto reading : {S::ROTATED_TRUE, S::FIXED_DESIRED, S::FIXED_IN_BASE, S::FITTED})
+      for (bool track : {true, false}) {
+        S s(a, a);
+        s.deltaStar = a.desiredReadings(0.2);
+        s.normalReading = reading;
+        s.theta = 0.2;
+        s.trackStability = track;
+        s.board = vpProximityPlaneBoard{1.0, 1.0};
+        const vpProximityPlaneDynamics dyn(s);
+        vpProximityPlaneDynamics::Workspace ws = dyn.makeWorkspace();
+        vpProximityPlaneStep rec;
+        // F_E 0.4 m in front of the board, turned a little: n = tRe^T z
+        const vpProximityPlaneState x0 = vpProximityPlaneDynamics::stateOf(vpHomogeneousMatrix(0.01, 0.02, 0.4, 1.6, 0.1, 0.1));
+        vpProximityPlaneState x = x0, next;
+        ASSERT_EQ(dyn.step(x, x0.tRe, ws, rec, next), vpProximityPlaneDynamics::RUNNING);  // warm-up
+        const long before = g_allocs;
+        for (int k = 0; k < 100; ++k) {
+          ASSERT_EQ(dyn.step(x, x0.tRe, ws, rec, next), vpProximityPlaneDynamics::RUNNING);
+          x = next;
+        }
+        EXPECT_EQ(g_allocs - before, 0) << "allocations in vpProximityPlaneDynamics::step (reading " << reading
+                                        << ", trackStability " << track << ")";
+      }
 }

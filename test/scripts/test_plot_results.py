@@ -44,7 +44,8 @@ def write_run(path, case, n_sensors, law, with_q, rng):
     header = (["t"] + [f"e_{i}" for i in (1, 2, 3)] + [f"e_true_{i}" for i in (1, 2, 3)] +
               [f"v_{a}" for a in "xyz"] + [f"w_{a}" for a in "xyz"] +
               [f"delta_{i}" for i in range(1, n_sensors + 1)] + [f"delta_true_{i}" for i in range(1, n_sensors + 1)] +
-              [f"n_{a}" for a in "xyz"] + [f"nhat_{a}" for a in "xyz"] + ["normal_error_deg", "criterion", "lambda_min"] +
+              [f"n_{a}" for a in "xyz"] + [f"nhat_{a}" for a in "xyz"] + ["normal_error_deg", "criterion", "lambda_min",
+                                                                          "min_re_eig"] +
               ([f"q_{i}" for i in range(1, 8)] if with_q else []) + [f"p_{a}" for a in "xyz"] + [f"tu_{a}" for a in "xyz"])
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
@@ -63,7 +64,7 @@ def write_run(path, case, n_sensors, law, with_q, rng):
             nhat = [math.cos(theta) * n[0] - math.sin(theta) * n[1], math.sin(theta) * n[0] + math.cos(theta) * n[1], n[2]]
             dot = max(-1.0, min(1.0, sum(x * y for x, y in zip(n, nhat))))
             crit = (0.9 - 1.5 * t) if (case == 4 and law == "classical") else (1.0 - 0.1 * t)
-            row = [t] + e + e_true + v + d + dtrue + n + nhat + [math.degrees(math.acos(dot)), crit, crit + 0.05]
+            row = [t] + e + e_true + v + d + dtrue + n + nhat + [math.degrees(math.acos(dot)), crit, crit + 0.05, crit + 0.1]
             if with_q:
                 row += [0.1 * i + 0.01 * t for i in range(7)]
             row += [0.5, 0.0, 0.4 + 0.1 * decay, 0.0, 1.5, 0.0]
@@ -76,14 +77,14 @@ def make_results(folder):
     with open(os.path.join(folder, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["case", "array", "law", "status", "final_error_true_m", "time_to_converge_s", "min_criterion",
-                    "min_lambda_min", "initial_error_true_m", "t_end_s", "steps", "message"])
+                    "min_lambda_min", "min_min_re_eig", "initial_error_true_m", "t_end_s", "steps", "message"])
         for case in CASES:
             for arr, n in ARRAYS.items():
                 for law in LAWS:
                     write_run(os.path.join(folder, f"case{case}-{arr}-{law}.csv"), case, n, law, arr == "minimal", rng)
                     bad = case == 4 and law == "classical"
                     w.writerow([case, arr, law, "not-converged" if bad else "converged", 0.001, "" if bad else 0.3,
-                                -0.6 if bad else 0.95, -0.55 if bad else 0.96, 0.35, ROWS * DT - DT, ROWS, "synthetic"])
+                                -0.6 if bad else 0.95, -0.55 if bad else 0.96, -0.5 if bad else 0.97, 0.35, ROWS * DT - DT, ROWS, "synthetic"])
     with open(os.path.join(folder, "stability_map.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["sweep", "error_deg", "array", "law", "pose", "criterion", "lambda_min"])

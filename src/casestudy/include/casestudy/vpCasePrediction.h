@@ -2,9 +2,9 @@
 /*!
   \file vpCasePrediction.h
   \brief The stability criterion predicted without simulation (Thomas & Chaumette, RA-L 2023,
-  Section III): min(O_i - rho_i) of eq. (18) and lambda_m of eq. (16) for the closed-loop matrix
-  M = L_e(true) times the inverse the law uses (eq. (28) classical, eq. (29) new), at the initial
-  and at the desired pose of a configuration. Shared by vpprox_stability_map and vpprox_sweep.
+  Section III): min(O_i - rho_i) of eq. (18), lambda_m of eq. (16) and the minimal real part of
+  the eigenvalues of the closed-loop matrix M = L_e(true) times the inverse the law uses
+  (eq. (28) classical, eq. (29) new), at the initial and at the desired pose of a configuration. Shared by vpprox_stability_map and vpprox_sweep.
 
   \code
   const vpCasePrediction p = vpPredictCase(cfg, 4, "minimal", vpCaseLaw::classical);
@@ -48,6 +48,9 @@ std::optional<vpStabilityResult> vpPredictStability(const vpProximityArray &true
 struct vpCasePrediction {
   std::optional<double> criterionInitial, criterionDesired;  //!< min(O_i - rho_i), eq. (18)
   std::optional<double> lambdaMinInitial, lambdaMinDesired;  //!< lambda_m, eq. (16)
+  /*! min Re(eigenvalue of M): at the desired pose, > 0 iff the loop is locally exponentially
+      stable there, with the rate lambda * minReEigDesired. */
+  std::optional<double> minReEigInitial, minReEigDesired;
   std::string message;  //!< why a value is missing (empty when both are there)
   /*! Predicted stable: the criterion is > 0 at both poses. */
   bool stable() const { return criterionInitial && criterionDesired && *criterionInitial > 0 && *criterionDesired > 0; }

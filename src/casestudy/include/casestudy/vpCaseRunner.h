@@ -54,6 +54,7 @@ struct vpRunResult {
   std::optional<double> timeToConverge;  //!< first t after which max_i |e_true_i| < threshold
   double minCriterion{0.0};              //!< min over the run of min(O_i - rho_i), eq. (18)
   double minLambdaMin{0.0};              //!< min over the run of lambda_m, eq. (16)
+  double minMinReEig{0.0};               //!< min over the run of min Re(eigenvalue of M), eq. (14)
   std::vector<double> initialReadings;   //!< noise-free readings at t = 0 (m)
 };
 
