@@ -11,6 +11,7 @@ add_library(casestudy STATIC
   vpCsvLog.cpp
   vpOutputFile.cpp
   vpCasePrediction.cpp
+  vpCaseDynamics.cpp
   vpSweep.cpp
   vpPackagePaths.cpp
   vpSweepFile.cpp

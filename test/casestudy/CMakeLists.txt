@@ -35,3 +35,5 @@ vpprox_add_gtest(test_casestudy_joint_space TIMEOUT 120 SOURCES test_joint_space
 vpprox_add_gtest(test_input_schema TIMEOUT 60 SOURCES test_input_schema.cpp LIBS casestudy)
 target_compile_definitions(test_input_schema PRIVATE VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>")
 add_dependencies(test_input_schema vpprox_case)
+# The reduced plane dynamics against the kinematic plant (issue 25 item 2): 34 kinematic runs of 10 s.
+vpprox_add_gtest(test_casestudy_dynamics TIMEOUT 300 SOURCES test_dynamics.cpp LIBS casestudy)
