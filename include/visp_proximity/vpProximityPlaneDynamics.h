@@ -187,7 +187,8 @@ public:
       check (eq. (21)); with trackStability also M (eq. (14), (28)/(29)), its Gershgorin criterion
       and spectrum. Writes \p out (t unchanged) and returns RUNNING when all went well, else the
       run's stopping status (\p out then partly written). \p tRe0 is the initial
-      rotation of F_E in F_T (FIXED_IN_BASE only). */
+      rotation of F_E in F_T (FIXED_IN_BASE only; on an unposed state that reading has no normal
+      and gives SINGULAR: simulate() refuses it before). */
   Status evaluate(const vpProximityPlaneState &x, const vpProximity::Mat3 &tRe0, Workspace &ws,
                   vpProximityPlaneStep &out) const;
 
