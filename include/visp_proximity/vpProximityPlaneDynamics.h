@@ -236,8 +236,8 @@ struct vpProximityPlaneRun {
   double initialError{0.0};        //!< |e(0)| (m)
   double finalError{0.0};          //!< |e| at the last logged step (m)
   std::optional<double> timeToConverge;  //!< last time some |e_i| >= threshold, + T (when before tEnd)
-  double minCriterion{0.0};        //!< min over the run of eq. (18) (trackStability; 0 when no step)
-  double minLambdaMin{0.0};        //!< min over the run of lambda_m, eq. (16)
-  double minMinReEig{0.0};         //!< min over the run of min Re(eig M)
+  double minCriterion{0.0};        //!< min over the run of eq. (18) (0 without trackStability or step)
+  double minLambdaMin{0.0};        //!< min over the run of lambda_m, eq. (16) (idem)
+  double minMinReEig{0.0};         //!< min over the run of min Re(eig M) (idem)
   vpProximityPlaneState finalState;  //!< the state at the last logged step
 };
