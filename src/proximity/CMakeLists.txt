@@ -10,6 +10,7 @@ add_library(proximity
   vpProximityStability.cpp
   vpProximityPlaneEstimator.cpp
   vpProximityCertificate.cpp
+  vpProximityPlaneDynamics.cpp
 )
 add_library(visp_proximity::proximity ALIAS proximity)
 set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity

@@ -39,3 +39,5 @@ add_dependencies(test_input_schema vpprox_case)
 # equations written out in the test, the simulator's initial plane and the logged criterion of
 # noise-free kinematic runs (~50 short runs and 12 of 10 simulated s).
 vpprox_add_gtest(test_casestudy_prediction TIMEOUT 300 SOURCES test_prediction.cpp LIBS casestudy)
+# The reduced plane dynamics against the kinematic plant (issue 25 item 2): 34 kinematic runs of 10 s.
+vpprox_add_gtest(test_casestudy_dynamics TIMEOUT 300 SOURCES test_dynamics.cpp LIBS casestudy)
