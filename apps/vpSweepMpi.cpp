@@ -216,15 +216,15 @@ int vpSweepRunMpi(const vpSweepPlan &plan, const vpSweepOptions &opt)
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   // Every rank must run the same sweep: compare the fingerprints (sweep file, configuration, --set).
-  char mine[17] = {0}, root[17] = {0};
-  std::snprintf(mine, sizeof(mine), "%s", opt.fingerprintText.c_str());
+  char mine[65] = {0}, root[65] = {0};
+  std::snprintf(mine, sizeof(mine), "%s", opt.provenance.fingerprint.c_str());
   std::snprintf(root, sizeof(root), "%s", mine);
-  MPI_Bcast(root, 17, MPI_CHAR, 0, MPI_COMM_WORLD);
+  MPI_Bcast(root, 65, MPI_CHAR, 0, MPI_COMM_WORLD);
   int same = std::string(root) == mine, all = 0;
   MPI_Allreduce(&same, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
   int code = 0;
   if (!all) {
-    if (rank == 0) std::cerr << "vpprox_sweep: the MPI ranks were not given the same sweep (sweep file, configuration or --set differ)\n";
+    if (rank == 0) std::cerr << "vpprox_sweep: the MPI ranks were not given the same sweep (sweep file, configuration, robot data file, --set or tool version differ)\n";
     code = 2;
   } else {
     code = rank == 0 ? coordinator(plan, opt, size) : worker(plan, opt);

@@ -11,6 +11,8 @@
 //   vpprox_sweep -s config/sweeps/theta.yaml -o out --shard 3/8     # writes out/shard-3-of-8/
 //   vpprox_sweep merge out                                           # out/points.csv, out/summary.md
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -31,6 +33,8 @@
 #include <casestudy/vpPackagePaths.h>
 #include <casestudy/vpSweep.h>
 
+#include "../src/casestudy/vpSweepDetail.h"
+#include "../src/casestudy/vpYamlRead.h"
 #include "vpSweepMpi.h"
 
 namespace fs = std::filesystem;
@@ -40,10 +44,15 @@ namespace
 std::atomic<bool> gInterrupt{false};
 char gSignalMessage[1024];
 std::size_t gSignalMessageLength = 0;
+char gJournal[900], gNoJournal[1024];
+std::size_t gNoJournalLength = 0;
 extern "C" void onSignal(int)
 {
-  if (!gInterrupt.exchange(true) && gSignalMessageLength)
-    (void)!::write(2, gSignalMessage, gSignalMessageLength);  // async-signal-safe
+  // access(2) and write(2) are async-signal-safe: the message names the journal only if it exists.
+  if (!gInterrupt.exchange(true) && gSignalMessageLength) {
+    if (::access(gJournal, F_OK) == 0) (void)!::write(2, gSignalMessage, gSignalMessageLength);
+    else (void)!::write(2, gNoJournal, gNoJournalLength);
+  }
 }
 
 struct Command {
@@ -61,19 +70,33 @@ std::pair<vpCaseConfig, vpSweepSpec> load(const Command &c)
 }
 
 // shard.txt of a shard folder: what merge needs to rebuild the plan and check the slices.
-std::string shardInfo(const Command &c, const std::string &fingerprint, int k, int n)
+std::string shardInfo(const Command &c, const vpSweepProvenance &prov, std::size_t k, std::size_t n)
 {
   std::ostringstream os;
   // The paths as given, and the folder they were given in: merge loads them from there, so that
   // summary.md names them as one run of the whole sweep would.
-  os << "vpprox_sweep shard " << k << "/" << n << "\nfingerprint " << fingerprint << "\ncwd "
-     << fs::current_path().string() << "\nconfig " << c.configPath << "\nsweep " << c.sweepPath << "\n";
+  os << "vpprox_sweep shard " << k << "/" << n << "\nfingerprint " << prov.fingerprint << "\nparts " << prov.parts()
+     << "\ncwd " << fs::current_path().string() << "\nconfig " << c.configPath << "\nsweep " << c.sweepPath << "\n";
   for (const std::string &s : c.sets) os << "set " << s << "\n";
   return os.str();
 }
 
-int merge(const std::vector<std::string> &dirs, std::string output)
+// A file of a shard folder, bounded (/dev/zero or a huge file is refused, not read whole).
+std::string readShardFile(const fs::path &path, std::size_t maxBytes)
 {
+  try {
+    return vpYamlSchema::readTextFile(path.string(), maxBytes);
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
+  }
+}
+
+int merge(const std::vector<std::string> &dirs, std::string output, bool outputGiven)
+{
+  if (outputGiven && output.empty()) {
+    std::cerr << "vpprox_sweep merge: -o '': allowed: a folder name (created if needed)\n";
+    return 2;
+  }
   // The shard folders: given directly, or found in the given folders.
   std::vector<fs::path> folders;
   const std::regex name("shard-([0-9]+)-of-([0-9]+)");
@@ -98,59 +121,61 @@ int merge(const std::vector<std::string> &dirs, std::string output)
   if (output.empty()) output = fs::path(folders.front()).parent_path().string();
   output = fs::absolute(output).string();
   for (fs::path &f : folders) f = fs::absolute(f);
-  std::string cwd;
-  int n = 0;
-  std::string fingerprint;
-  Command cmd;
+  std::size_t n = 0;
+  vpSweepDetail::vpSweepShardInfo first;
   std::vector<std::pair<std::string, std::string>> shards;
-  std::vector<bool> seen;
+  std::vector<std::string> seen;  // by k - 1: the folder that gave it
   try {
     for (const fs::path &f : folders) {
-      std::ifstream in(f / "shard.txt");
-      std::string line, head;
-      std::getline(in, head);
-      int k = 0, nn = 0;
-      if (std::sscanf(head.c_str(), "vpprox_sweep shard %d/%d", &k, &nn) != 2 || k < 1 || k > nn)
-        throw vpConfigError((f / "shard.txt").string() + ": not a shard description");
-      Command c;
-      std::string fp;
-      while (std::getline(in, line)) {
-        if (line.rfind("fingerprint ", 0) == 0) fp = line.substr(12);
-        else if (line.rfind("cwd ", 0) == 0) cwd = line.substr(4);
-        else if (line.rfind("config ", 0) == 0) c.configPath = line.substr(7);
-        else if (line.rfind("sweep ", 0) == 0) c.sweepPath = line.substr(6);
-        else if (line.rfind("set ", 0) == 0) c.sets.push_back(line.substr(4));
-      }
+      const std::string infoName = (f / "shard.txt").string();
+      const vpSweepDetail::vpSweepShardInfo info =
+          vpSweepDetail::parseShardInfo(readShardFile(f / "shard.txt", vpSweepDetail::kMaxShardInfoBytes), infoName);
       if (n == 0) {
-        n = nn;
-        fingerprint = fp;
-        cmd = c;
-        shards.assign(static_cast<std::size_t>(n), {});
-        seen.assign(static_cast<std::size_t>(n), false);
-      } else if (nn != n || fp != fingerprint) {
-        throw vpConfigError(f.string() + ": shard of another sweep or split (" + head + ", fingerprint " + fp + "; expected " +
-                            std::to_string(n) + " shards of fingerprint " + fingerprint + ")");
+        n = info.n;
+        first = info;
+        shards.assign(n, {});
+        seen.assign(n, std::string());
+      } else if (info.n != n || info.fingerprint != first.fingerprint) {
+        throw vpConfigError(infoName + ": shard " + std::to_string(info.k) + "/" + std::to_string(info.n) +
+                            " of another sweep or split (" +
+                            (info.n != n ? "expected " + std::to_string(n) + " shards"
+                                         : "against the first shard read: " +
+                                               vpSweepDetail::describeChange(info.parts, first.parts)) +
+                            "); allowed: the shards of one command");
       }
-      if (seen[static_cast<std::size_t>(k - 1)]) throw vpConfigError(f.string() + ": shard " + std::to_string(k) + " given twice");
-      seen[static_cast<std::size_t>(k - 1)] = true;
-      const fs::path csv = f / "points.csv";
-      if (!fs::exists(csv)) throw vpConfigError(csv.string() + ": missing (the shard has not finished: rerun it)");
-      std::ifstream pc(csv, std::ios::binary);
-      std::ostringstream text;
-      text << pc.rdbuf();
-      shards[static_cast<std::size_t>(k - 1)] = {csv.string(), text.str()};
+      if (!seen[info.k - 1].empty())
+        throw vpConfigError(f.string() + ": shard " + std::to_string(info.k) + "/" + std::to_string(n) +
+                            " given twice (also " + seen[info.k - 1] + ")");
+      seen[info.k - 1] = f.string();
     }
-    for (int k = 1; k <= n; ++k)
-      if (!seen[static_cast<std::size_t>(k - 1)])
-        throw vpConfigError("shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
+    for (std::size_t k = 1; k <= n; ++k)
+      if (seen[k - 1].empty()) throw vpConfigError("shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
     std::error_code ec;
-    if (!cwd.empty()) fs::current_path(cwd, ec);
-    if (ec) throw vpConfigError("cannot enter '" + cwd + "', where the shards were started: " + ec.message());
+    if (!first.cwd.empty()) fs::current_path(first.cwd, ec);
+    if (ec) throw vpConfigError("cannot enter '" + first.cwd + "', where the shards were started: " + ec.message());
+    Command cmd;
+    cmd.configPath = first.configPath;
+    cmd.sweepPath = first.sweepPath;
+    cmd.sets = first.sets;
     const auto [cfg, spec] = load(cmd);
-    if (vpSweepFingerprint(spec, cfg) != fingerprint)
-      throw vpConfigError(cmd.sweepPath + " or " + cmd.configPath + " changed since the shards ran (fingerprint " +
-                          vpSweepFingerprint(spec, cfg) + ", the shards' " + fingerprint + ")");
-    vpSweepMergeShards(vpSweepPlan(cfg, spec), shards, output);
+    const vpSweepProvenance prov = vpSweepProvenanceOf(spec, cfg);
+    if (prov.fingerprint != first.fingerprint)
+      throw vpConfigError("the inputs of the shards (" + cmd.sweepPath + ", " + cmd.configPath +
+                          ", the robot data file, the --set values, the tool) differ from what the shards ran with: " +
+                          vpSweepDetail::describeChange(first.parts, prov.parts()) +
+                          "; allowed: merge with the inputs the shards ran with, or rerun the shards");
+    const vpSweepPlan plan(cfg, spec);
+    // Each shard's points.csv: a regular file, bounded by what its point-runs can write.
+    for (std::size_t k = 1; k <= n; ++k) {
+      const fs::path csv = fs::path(seen[k - 1]) / "points.csv";
+      std::error_code sec;
+      const fs::file_status st = fs::status(csv, sec);
+      if (!fs::exists(st)) throw vpConfigError(csv.string() + ": missing (the shard has not finished: rerun it)");
+      if (!fs::is_regular_file(st))
+        throw vpConfigError(csv.string() + ": not a regular file; allowed: the points.csv vpprox_sweep --shard wrote");
+      shards[k - 1] = {csv.string(), readShardFile(csv, vpSweepDetail::maxRowsBytes(plan.runs()))};
+    }
+    vpSweepMergeShards(plan, shards, output, prov);
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_sweep merge: " << ex.what() << "\n";
     return 2;
@@ -158,7 +183,8 @@ int merge(const std::vector<std::string> &dirs, std::string output)
     std::cerr << "vpprox_sweep merge: " << ex.what() << "\n";
     return 3;
   }
-  std::fprintf(stderr, "vpprox_sweep merge: %d shards -> %s/points.csv, %s/summary.md\n", n, output.c_str(), output.c_str());
+  std::fprintf(stderr, "vpprox_sweep merge: %zu shards -> %s/points.csv, %s/summary.md, %s/provenance.txt\n", n,
+               output.c_str(), output.c_str(), output.c_str());
   return 0;
 }
 }  // namespace
@@ -200,19 +226,34 @@ int main(int argc, char **argv)
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  if (*mergeCmd) return merge(mergeDirs, mergeOutput);
+  if (*mergeCmd) return merge(mergeDirs, mergeOutput, mergeCmd->count("--output") > 0);
+  if (app.count("--output") && output.empty()) {
+    std::cerr << "vpprox_sweep: -o '': allowed: a folder name (created if needed)\n";
+    return 2;
+  }
   if (cmd.sweepPath.empty() || output.empty()) {
     std::cerr << "vpprox_sweep: give --sweep and --output (see --help)\n";
     return 2;
   }
-  int shardK = 0, shardN = 0;
-  if (!shard.empty()) {
-    char tail = 0;
-    if (std::sscanf(shard.c_str(), "%d/%d%c", &shardK, &shardN, &tail) != 2 || shardN < 1 || shardK < 1 || shardK > shardN ||
-        shardN > 100000) {
-      std::cerr << "vpprox_sweep: --shard '" << shard << "': allowed: k/N with 1 <= k <= N <= 100000\n";
+  std::size_t shardK = 0, shardN = 0;
+  if (app.count("--shard")) {
+    // k/N read as 64-bit numbers and checked in range before anything depends on them.
+    std::uint64_t k = 0, n = 0;
+    const std::size_t slash = shard.find('/');
+    bool ok = slash != std::string::npos && slash > 0 && slash + 1 < shard.size();
+    if (ok) {
+      const char *b = shard.data(), *m = shard.data() + slash, *e = shard.data() + shard.size();
+      const auto rk = std::from_chars(b, m, k);
+      const auto rn = std::from_chars(m + 1, e, n);
+      ok = rk.ec == std::errc() && rk.ptr == m && rn.ec == std::errc() && rn.ptr == e;
+    }
+    if (!ok || k < 1 || k > n || n > vpSweepDetail::kMaxShards) {
+      std::cerr << "vpprox_sweep: --shard '" << shard << "': allowed: k/N with 1 <= k <= N <= "
+                << vpSweepDetail::kMaxShards << "\n";
       return 2;
     }
+    shardK = static_cast<std::size_t>(k);
+    shardN = static_cast<std::size_t>(n);
   }
   const bool mpi = vpSweepLaunchedByMpi();
   if (mpi && !vpSweepHasMpi()) {
@@ -239,15 +280,20 @@ int main(int argc, char **argv)
                       : output;
   opt.jobs = jobs;
   opt.quiet = quiet;
-  opt.fingerprintText = vpSweepFingerprint(spec, cfg);
+  opt.provenance = vpSweepProvenanceOf(spec, cfg);
   opt.interrupt = &gInterrupt;
   const std::string journal = (fs::path(opt.outDir) / "points.journal.csv").string();
+  std::snprintf(gJournal, sizeof(gJournal), "%s", journal.c_str());
   gSignalMessageLength = static_cast<std::size_t>(std::snprintf(
       gSignalMessage, sizeof(gSignalMessage),
       "\nvpprox_sweep: stopping on a signal; the finished point-runs are kept in %s: rerun the same command (with or "
       "without mpirun) to resume\n",
       journal.c_str()));
   gSignalMessageLength = std::min(gSignalMessageLength, sizeof(gSignalMessage) - 1);
+  gNoJournalLength = static_cast<std::size_t>(std::snprintf(
+      gNoJournal, sizeof(gNoJournal), "\nvpprox_sweep: stopping on a signal before any point-run was kept (no %s)\n",
+      journal.c_str()));
+  gNoJournalLength = std::min(gNoJournalLength, sizeof(gNoJournal) - 1);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   if (mpi) return vpSweepRunMpi(plan, opt);
@@ -280,7 +326,7 @@ int main(int argc, char **argv)
       }
       session.finish(false);
       vpAtomicFile info((fs::path(opt.outDir) / "shard.txt").string());
-      info.write(shardInfo(cmd, opt.fingerprintText, shardK, shardN));
+      info.write(shardInfo(cmd, opt.provenance, shardK, shardN));
       info.commit();
     }
   } catch (const vpConfigError &ex) {

@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libvisp-dev libeigen3-dev libopencv-dev
   libbullet-dev libbullet-extras-dev
-  libyaml-cpp-dev libcli11-dev
+  libyaml-cpp-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy

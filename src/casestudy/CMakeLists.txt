@@ -14,10 +14,13 @@ add_library(casestudy STATIC
   vpSweep.cpp
   vpPackagePaths.cpp
   vpSweepFile.cpp
+  vpSweepRows.cpp
   vpSchemaDoc.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(casestudy PUBLIC proximity sim yaml-cpp PRIVATE Eigen3::Eigen)
+# OpenSSL's libcrypto: SHA-256 of the sweeps' inputs and rows (provenance, checksums).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(casestudy PUBLIC proximity sim yaml-cpp PRIVATE Eigen3::Eigen OpenSSL::Crypto)
 target_compile_definitions(casestudy PUBLIC VPPROX_DATA_DIR="${VPPROX_DATA_DIR}" VPPROX_CONFIG_DIR="${VPPROX_CONFIG_DIR}"
                                             VPPROX_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 # vpPackageRoot(): the installed <prefix>/share/visp_proximity is found from the executable in

@@ -3,6 +3,7 @@
 #include <casestudy/vpClosedLoop.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 
@@ -95,7 +96,13 @@ struct vpClosedLoop::Impl {
     plant->fillSnapshot(snap);       // arm (or the array's body), target, F_E (clears the rays)
     plant->sensors().fillSnapshot(snap);  // the rays of the last scan
   }
-  std::string at(double t) const { return " at t = " + std::to_string(t) + " s"; }
+  // Times as the run CSV writes them (shortest text that reads back to the same double).
+  static std::string timeText(double t)
+  {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof(buf), t).ptr);
+  }
+  std::string at(double t) const { return " at t = " + timeText(t) + " s"; }
   // The convergence rule (README): every |e_true_i| below the threshold at every sample from
   // t - hold to t, i.e. the last sample above it is at least hold + T before t. One rule for the
   // early end (stop.end_on_convergence) and for the status at the end of the duration.
@@ -195,7 +202,8 @@ bool vpClosedLoop::Impl::controlStep()
 {
   const double t = k * cfg.control.period_s;
   if (spec.interrupt && spec.interrupt->load(std::memory_order_relaxed)) {
-    stop(vpRunStatus::Interrupted, "interrupted" + at(t));
+    stop(vpRunStatus::Interrupted, res.steps > 0 ? "interrupted after t = " + timeText(res.tEnd) + " s (the last row)"
+                                                 : std::string("interrupted before the first step"));
     return false;
   }
   vpSimProximitySensors &sensors = plant->sensors();
@@ -369,7 +377,7 @@ bool vpClosedLoop::Impl::law(double t)
     const vpRunStatus st = code == vpProximityException::degenerateGeometry ? vpRunStatus::Singular
                            : code == vpProximityException::sensorNotFacing  ? vpRunStatus::TargetLost
                                                                             : vpRunStatus::NonFinite;
-    stop(st, std::string("control law at t = ") + std::to_string(t) + " s: " + ex.getStringMessage());
+    stop(st, "control law at t = " + timeText(t) + " s: " + ex.getStringMessage());
     return false;
   }
 }
@@ -385,7 +393,9 @@ vpRunResult vpClosedLoop::finish()
     res.status = held ? vpRunStatus::Converged : vpRunStatus::NotConverged;
     res.message = held ? "noise-free task error below threshold for the last hold time" : "duration elapsed";
   }
-  if (res.steps > 0 && I.lastAbove < res.tEnd) res.timeToConverge = I.lastAbove + I.cfg.control.period_s;
+  // A time to converge only for a converged run (one meaning per number: empty otherwise).
+  if (res.status == vpRunStatus::Converged && res.steps > 0 && I.lastAbove < res.tEnd)
+    res.timeToConverge = I.lastAbove + I.cfg.control.period_s;
   if (res.steps == 0) res.minCriterion = res.minLambdaMin = 0.0;
   if (!I.spec.snapshotPrefix.empty()) {
     I.plant->sensors().output(I.plant->time());

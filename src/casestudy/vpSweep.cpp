@@ -30,6 +30,8 @@
 #include <casestudy/vpCasePrediction.h>
 #include <casestudy/vpOutputFile.h>
 #include <casestudy/vpCaseRunner.h>
+#include <casestudy/vpPackagePaths.h>
+#include <visp_proximity/version.h>
 
 namespace fs = std::filesystem;
 using namespace vpYamlRead;
@@ -38,85 +40,7 @@ using namespace vpSweepDetail;
 namespace
 {
 const char *const kJournalName = "points.journal.csv";
-const char *const kJournalMagic = "# vpprox_sweep journal fingerprint=";
 
-std::uint64_t splitmix64(std::uint64_t x)
-{
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
-
-std::uint32_t vpSweepPointSeed(std::uint64_t sweepSeed, std::size_t p)
-{
-  return static_cast<std::uint32_t>(splitmix64(splitmix64(sweepSeed) + static_cast<std::uint64_t>(p)) >> 32);
-}
-
-vpSweepPlan::vpSweepPlan(const vpCaseConfig &cfg, const vpSweepSpec &spec) : m_cfg(cfg), m_spec(spec)
-{
-  const std::size_t nAxes = spec.axes.size();
-  if (spec.design == vpSweepSpec::Design::grid) {
-    std::size_t P = 1;
-    for (const auto &a : spec.axes) P *= a.values.size();
-    m_values.assign(P, std::vector<std::string>(nAxes));
-    for (std::size_t p = 0; p < P; ++p) {
-      std::size_t rest = p;  // row-major: the last axis fastest
-      for (std::size_t k = nAxes; k-- > 0;) {
-        const std::size_t n = spec.axes[k].values.size();
-        m_values[p][k] = spec.axes[k].values[rest % n];
-        rest /= n;
-      }
-    }
-  } else {
-    std::mt19937_64 gen(spec.seed);
-    m_values.assign(spec.randomPoints, std::vector<std::string>(nAxes));
-    for (std::size_t p = 0; p < spec.randomPoints; ++p)
-      for (std::size_t k = 0; k < nAxes; ++k) {
-        const vpSweepAxis &a = spec.axes[k];
-        const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;  // [0, 1)
-        if (a.isRange) {
-          m_values[p][k] = num(a.start + (a.stop - a.start) * u);
-        } else {
-          const std::size_t i = std::min(a.values.size() - 1, static_cast<std::size_t>(u * static_cast<double>(a.values.size())));
-          m_values[p][k] = a.values[i];
-        }
-      }
-  }
-}
-
-vpCaseConfig vpSweepPlan::pointConfig(std::size_t p) const
-{
-  std::vector<std::pair<std::string, std::string>> ov;
-  ov.emplace_back("sensors.seed", std::to_string(vpSweepPointSeed(m_spec.seed, p)));
-  for (std::size_t k = 0; k < m_spec.axes.size(); ++k) axisOverrides(m_spec.axes[k], m_values[p][k], ov);
-  return withOverrides(m_cfg, ov);
-}
-
-std::string vpSweepHeader(const vpSweepSpec &spec)
-{
-  std::string h = "point,array,law";
-  for (const auto &a : spec.axes) h += "," + a.key;
-  h += ",status,time_to_converge_s,final_error_true_m,min_criterion,min_lambda_min,predicted_criterion_initial,"
-       "predicted_criterion_desired,t_end_s,message\n";
-  return h;
-}
-
-std::string vpSweepRowText(const vpSweepRow &r)
-{
-  std::string s = std::to_string(r.point) + "," + r.array + "," + r.law;
-  for (const auto &v : r.values) s += "," + v;
-  for (const std::string *f : {&r.status, &r.timeToConverge, &r.finalErrorTrue, &r.minCriterion, &r.minLambdaMin,
-                               &r.predictedInitial, &r.predictedDesired, &r.tEnd, &r.message})
-    s += "," + *f;
-  s += '\n';
-  return s;
-}
-
-namespace
-{
 std::string csvMessage(std::string m)
 {
   for (char &c : m) {
@@ -125,40 +49,6 @@ std::string csvMessage(std::string m)
     else if (c == '\n' || c == '\r') c = ' ';
   }
   return m;
-}
-
-// A line of points.csv (without '\n') back into a row; nullopt if it is not one of \p plan.
-std::optional<vpSweepRow> parseRow(const vpSweepPlan &plan, const std::string &line, std::size_t &run)
-{
-  std::vector<std::string> f;
-  std::size_t start = 0;
-  for (std::size_t i = 0; i <= line.size(); ++i)
-    if (i == line.size() || line[i] == ',') {
-      f.push_back(line.substr(start, i - start));
-      start = i + 1;
-    }
-  const vpSweepSpec &s = plan.spec();
-  const std::size_t nAxes = s.axes.size();
-  if (f.size() != 12 + nAxes) return std::nullopt;
-  vpSweepRow r;
-  if (f[0].empty() || f[0].size() > 9 || f[0].find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
-  r.point = std::stoul(f[0]);
-  if (r.point >= plan.points()) return std::nullopt;
-  const auto a = std::find(s.arrays.begin(), s.arrays.end(), f[1]);
-  std::size_t l = s.laws.size();
-  for (std::size_t k = 0; k < s.laws.size(); ++k)
-    if (f[2] == toString(s.laws[k])) l = k;
-  if (a == s.arrays.end() || l == s.laws.size()) return std::nullopt;
-  r.array = f[1];
-  r.law = f[2];
-  r.values.assign(f.begin() + 3, f.begin() + 3 + static_cast<long>(nAxes));
-  if (r.values != plan.values(r.point)) return std::nullopt;
-  std::size_t k = 3 + nAxes;
-  for (std::string *x : {&r.status, &r.timeToConverge, &r.finalErrorTrue, &r.minCriterion, &r.minLambdaMin,
-                         &r.predictedInitial, &r.predictedDesired, &r.tEnd, &r.message})
-    *x = f[k++];
-  run = (r.point * s.arrays.size() + static_cast<std::size_t>(a - s.arrays.begin())) * s.laws.size() + l;
-  return r;
 }
 
 std::string osError(int err) { return std::strerror(err); }
@@ -204,21 +94,6 @@ private:
   fs::path m_path;
   int m_fd{-1};
 };
-
-// What a journal holds: the complete lines of finished point-runs, by run index.
-struct JournalState {
-  bool exists{false}, headerComplete{false};
-  std::size_t size{0}, complete{0};  // bytes in the file, bytes of its complete lines
-  std::vector<std::string> lines;    // by run index; empty: not done
-  std::size_t done{0};
-};
-
-std::string hex16(std::uint64_t x)
-{
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(x));
-  return buf;
-}
 
 std::string duration(double s)
 {
@@ -272,7 +147,7 @@ std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run
       row.minLambdaMin = num(r.minLambdaMin);
       row.tEnd = num(r.tEnd);
     }
-    if (r.timeToConverge) row.timeToConverge = num(*r.timeToConverge);
+    if (r.timeToConverge && r.status == vpRunStatus::Converged) row.timeToConverge = num(*r.timeToConverge);
     message = r.message + (message.empty() ? "" : "; " + message);
   } catch (const vpConfigError &e) {
     row.status = "refused";
@@ -285,26 +160,75 @@ std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run
   return row;
 }
 
+std::string vpSweepInputName(const std::string &path)
+{
+  std::error_code ec;
+  const fs::path abs = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  const fs::path root = fs::weakly_canonical(fs::path(vpPackageRoot()), ec);
+  const fs::path rel = abs.lexically_relative(root);
+  if (!rel.empty() && rel.native().rfind("..", 0) != 0 && !rel.is_absolute()) return rel.string();
+  return fs::path(path).filename().string();
+}
+
+vpSweepProvenance vpSweepProvenanceOf(const vpSweepSpec &spec, const vpCaseConfig &cfg)
+{
+  vpSweepProvenance p;
+  p.tool = std::string("vpprox_sweep ") + VPPROX_VERSION_STRING;
+  p.inputs.push_back({"config", vpSweepInputName(cfg.source_name), sha256Hex(cfg.source_text)});
+  p.inputs.push_back({"sweep", vpSweepInputName(spec.source_name), sha256Hex(spec.source_text)});
+  // The robot data file of the configuration (after --set) and of every value of an axis that sets it.
+  std::vector<std::string> robots{cfg.robot.model_file};
+  for (const vpSweepAxis &a : spec.axes)
+    if (a.key == "robot.model_file")
+      for (const std::string &v : a.values)
+        if (std::find(robots.begin(), robots.end(), v) == robots.end()) robots.push_back(v);
+  for (const std::string &f : robots) {
+    std::string hash;
+    try {
+      hash = sha256Hex(readTextFile(vpPackagePath(f)));
+    } catch (const vpYamlSchema::Error &) {
+      hash = "unreadable";  // the runs that need it refuse it, naming the file
+    }
+    p.inputs.push_back({"robot", f, hash});
+  }
+  p.sets = cfg.overrides;
+  std::string all = "vpprox_sweep fingerprint 2\n" + p.tool + "\n";
+  for (const vpSweepInput &in : p.inputs) all += in.role + " " + in.sha256 + "\n";
+  for (const auto &kv : p.sets) all += "set " + kv.first + std::string(1, '\0') + kv.second + "\n";
+  p.fingerprint = sha256Hex(all);
+  return p;
+}
+
+std::string vpSweepProvenance::parts() const
+{
+  std::string version = tool.substr(tool.find(' ') + 1);
+  std::string o = "fingerprint=" + fingerprint + " tool=" + version;
+  std::string robots, setText;
+  for (const vpSweepInput &in : inputs)
+    if (in.role == "robot") robots += in.sha256;
+    else o += " " + in.role + "=" + in.sha256.substr(0, 16);
+  for (const auto &kv : sets) setText += kv.first + std::string(1, '\0') + kv.second + "\n";
+  o += " robot=" + (inputs.size() == 3 ? robots.substr(0, 16) : sha256Hex(robots).substr(0, 16));
+  o += " sets=" + sha256Hex(setText).substr(0, 16);
+  return o;
+}
+
+std::string vpSweepProvenance::text(const std::string &points) const
+{
+  std::size_t rows = static_cast<std::size_t>(std::count(points.begin(), points.end(), '\n'));
+  rows = rows > 0 ? rows - 1 : 0;
+  std::string o = "# What points.csv was computed from (vpprox_sweep): its fingerprint covers the tool's version, the "
+                  "content of every input and the --set values.\n";
+  o += "tool " + tool + "\nfingerprint " + fingerprint + "\n";
+  for (const vpSweepInput &in : inputs) o += "input " + in.role + " " + in.name + " sha256 " + in.sha256 + "\n";
+  for (const auto &kv : sets) o += "set " + kv.first + "=" + kv.second + "\n";
+  o += "output points.csv sha256 " + sha256Hex(points) + " rows " + std::to_string(rows) + "\n";
+  return o;
+}
+
 std::string vpSweepFingerprint(const vpSweepSpec &spec, const vpCaseConfig &cfg)
 {
-  // FNV-1a 64 over the parts, each followed by a NUL so that no two splits of the text collide.
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  auto add = [&](const std::string &s) {
-    for (unsigned char c : s) {
-      h ^= c;
-      h *= 0x100000001b3ULL;
-    }
-    h ^= 0;
-    h *= 0x100000001b3ULL;
-  };
-  add("vpprox_sweep 1");
-  add(spec.source_text);
-  add(cfg.source_text);
-  for (const auto &kv : cfg.overrides) {
-    add(kv.first);
-    add(kv.second);
-  }
-  return hex16(h);
+  return vpSweepProvenanceOf(spec, cfg).fingerprint;
 }
 
 // ---- the output folder of a sweep: lock, journal, what is done ----
@@ -314,10 +238,10 @@ struct vpSweepSession::Impl {
   vpSweepOptions opt;
   std::size_t begin, end;
   fs::path dir, journalPath;
-  std::string header, magic;
+  std::string header, magic, fingerprint;
   std::unique_ptr<vpOutputLock> lock;
   Journal journal;
-  std::vector<std::string> lines;  // by run index; empty: not done
+  std::vector<std::string> lines;  // by run index (rows without checksum, with '\n'); empty: not done
   std::vector<std::size_t> pending;
   std::size_t nDone{0}, sessionDone{0};
   std::mutex ioMutex;
@@ -326,68 +250,34 @@ struct vpSweepSession::Impl {
 
   Impl(const vpSweepPlan &p, const vpSweepOptions &o, std::size_t b, std::size_t e)
     : plan(p), opt(o), begin(b), end(e), dir(o.outDir), journalPath(dir / kJournalName), header(vpSweepHeader(p.spec())),
-      magic(std::string(kJournalMagic) + o.fingerprintText + "\n")
+      magic(std::string(kJournalMagic) + o.provenance.parts() + "\n"), fingerprint(o.provenance.fingerprint)
   {
   }
 
-  // An existing journal: checked before anything is written (a journal of another sweep is
-  // refused and left as it is), then read again under the folder's lock.
-  JournalState readJournal() const
+  // An existing journal: checked before anything is written (a journal of another sweep, or an
+  // edited one, is refused and left as it is), then read again under the folder's lock.
+  vpSweepJournalRead readJournal() const
   {
-    const std::size_t R = plan.runs();
-    JournalState js;
-    js.lines.assign(R, std::string());
+    vpSweepJournalRead js;
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(journalPath, ec);
-    if (!fs::exists(st)) return js;
-    js.exists = true;
+    if (!fs::exists(st)) {
+      js.lines.assign(plan.runs(), std::string());
+      return js;
+    }
     if (!fs::is_regular_file(st))
       throw vpConfigError(journalPath.string() + ": not a regular file; allowed: a journal written by vpprox_sweep");
     std::string text;
     try {
-      text = readTextFile(journalPath.string(), std::size_t(1) << 34);
+      text = readTextFile(journalPath.string(), maxRowsBytes(plan.runs()));
     } catch (const vpYamlSchema::Error &e) {
       throw vpConfigError(e.what());
     }
-    js.size = text.size();
-    std::size_t complete = text.rfind('\n');
-    complete = complete == std::string::npos ? 0 : complete + 1;  // bytes of complete lines
-    js.complete = complete;
-    const std::size_t nm = std::min(text.size(), std::strlen(kJournalMagic));
-    if (complete == 0 && text.compare(0, nm, kJournalMagic, 0, nm) != 0)
-      throw vpConfigError(journalPath.string() + ": not a vpprox_sweep journal; allowed: remove the file, or another "
-                          "output folder (-o)");
-    std::size_t pos = 0, lineNo = 0;
-    while (pos < complete) {
-      const std::size_t eol = text.find('\n', pos);
-      const std::string line = text.substr(pos, eol - pos);
-      ++lineNo;
-      const std::string where = journalPath.string() + ":" + std::to_string(lineNo);
-      if (lineNo == 1) {
-        if (line.compare(0, std::strlen(kJournalMagic), kJournalMagic) != 0)
-          throw vpConfigError(where + ": not a vpprox_sweep journal; allowed: remove the file, or another output folder (-o)");
-        if (line + "\n" != magic)
-          throw vpConfigError(where + ": journal of another sweep (fingerprint " + line.substr(std::strlen(kJournalMagic)) +
-                              ", this command: " + opt.fingerprintText +
-                              "); allowed: the same sweep file, configuration and --set values, or another output "
-                              "folder (-o), or remove the journal to start again");
-      } else if (lineNo == 2) {
-        if (line + "\n" != header)
-          throw vpConfigError(where + ": journal header differs from this sweep's; allowed: remove the file");
-      } else {
-        std::size_t run = 0;
-        if (!parseRow(plan, line, run) || run < begin || run >= end)
-          throw vpConfigError(where + ": not a point-run of this sweep; allowed: remove the journal to start again");
-        if (js.lines[run].empty()) {
-          js.lines[run] = line + "\n";
-          ++js.done;
-        }
-      }
-      pos = eol + 1;
-    }
-    js.headerComplete = lineNo >= 2;
+    js = readJournalText(plan, text, journalPath.string(), magic.substr(0, magic.size() - 1), fingerprint, begin, end);
+    exists = true;
     return js;
   }
+  mutable bool exists{false};
 
   void progress(bool final)
   {
@@ -415,11 +305,12 @@ vpSweepSession::vpSweepSession(const vpSweepPlan &plan, const vpSweepOptions &op
   fs::create_directories(I.dir, ec);
   if (ec) throw vpWriteError("cannot create the folder '" + I.dir.string() + "': " + ec.message(), ec.value());
   I.lock = std::make_unique<vpOutputLock>(I.dir.string());  // one sweep writes a folder at a time
-  JournalState js = I.readJournal();
+  I.exists = false;
+  vpSweepJournalRead js = I.readJournal();
   I.lines = std::move(js.lines);
   I.nDone = js.done;
   const bool fresh = !js.headerComplete;  // no complete header yet: written again from the start
-  if (js.exists && (fresh || js.complete < js.size)) {  // a torn last line is dropped
+  if (I.exists && (fresh || js.complete < js.size)) {  // a torn last line is dropped
     fs::resize_file(I.journalPath, fresh ? 0 : js.complete, ec);
     if (ec) throw vpWriteError("cannot write '" + I.journalPath.string() + "' (truncate): " + ec.message(), ec.value());
   }
@@ -443,7 +334,7 @@ void vpSweepSession::record(std::size_t run, const std::string &line)
   Impl &I = *m;
   std::lock_guard<std::mutex> lock(I.ioMutex);
   if (run < I.begin || run >= I.end || !I.lines[run].empty()) return;  // not ours, or already there
-  I.journal.append(line);
+  I.journal.append(checkedLine(I.fingerprint, line));
   I.lines[run] = line;
   ++I.nDone;
   ++I.sessionDone;
@@ -462,16 +353,20 @@ void vpSweepSession::finish(bool withSummary)
 {
   Impl &I = *m;
   if (!I.pending.empty()) I.progress(true);
-  std::string csv = I.header;
+  // The whole sweep: points.csv as users read it. A shard: each row with its checksum, for merge.
+  std::string csv = withSummary ? I.header : I.header.substr(0, I.header.size() - 1) + ",check\n";
   std::vector<vpSweepRow> rows;
   rows.reserve(I.end - I.begin);
   for (std::size_t r = I.begin; r < I.end; ++r) {
-    csv += I.lines[r];
+    csv += withSummary ? I.lines[r] : checkedLine(I.fingerprint, I.lines[r]);
     std::size_t run = 0;
     rows.push_back(*parseRow(I.plan, I.lines[r].substr(0, I.lines[r].size() - 1), run));
   }
   writeFileAtomic(I.dir / "points.csv", csv);
-  if (withSummary) writeFileAtomic(I.dir / "summary.md", vpSweepSummary(I.plan, rows));
+  if (withSummary) {
+    writeFileAtomic(I.dir / "summary.md", vpSweepSummary(I.plan, rows));
+    writeFileAtomic(I.dir / "provenance.txt", I.opt.provenance.text(csv));
+  }
   I.journal.close();
   if (::unlink(I.journalPath.c_str()) != 0) {
     const int err = errno;
@@ -551,48 +446,23 @@ bool vpSweepRunPool(const vpSweepPlan &plan, int jobs, const std::function<std::
   return !interrupted.load() && !(interrupt && interrupt->load());
 }
 
-std::pair<std::size_t, std::size_t> vpSweepShardRange(std::size_t runs, int k, int n)
-{
-  const std::size_t K = static_cast<std::size_t>(k), N = static_cast<std::size_t>(n);
-  return {runs * (K - 1) / N, runs * K / N};
-}
-
 void vpSweepMergeShards(const vpSweepPlan &plan, const std::vector<std::pair<std::string, std::string>> &shards,
-                        const std::string &outDir)
+                        const std::string &outDir, const vpSweepProvenance &prov)
 {
-  const std::string header = vpSweepHeader(plan.spec());
-  const int n = static_cast<int>(shards.size());
-  std::string csv = header;
+  std::string csv = vpSweepHeader(plan.spec());
   std::vector<vpSweepRow> rows;
   rows.reserve(plan.runs());
-  for (int k = 1; k <= n; ++k) {
-    const std::string &name = shards[static_cast<std::size_t>(k - 1)].first;
-    const std::string &text = shards[static_cast<std::size_t>(k - 1)].second;
-    const auto [begin, end] = vpSweepShardRange(plan.runs(), k, n);
-    if (text.compare(0, header.size(), header) != 0)
-      throw vpConfigError(name + ": not a points.csv of this sweep (its header differs)");
-    std::size_t pos = header.size(), expect = begin;
-    while (pos < text.size()) {
-      const std::size_t eol = text.find('\n', pos);
-      if (eol == std::string::npos) throw vpConfigError(name + ": its last line is incomplete");
-      std::size_t run = 0;
-      const std::optional<vpSweepRow> row = parseRow(plan, text.substr(pos, eol - pos), run);
-      if (!row || run != expect)
-        throw vpConfigError(name + ": line " + std::to_string(rows.size() + 2 - begin) + " is not point-run " +
-                            std::to_string(expect) + " of shard " + std::to_string(k) + "/" + std::to_string(n));
-      rows.push_back(*row);
-      ++expect;
-      pos = eol + 1;
-    }
-    if (expect != end)
-      throw vpConfigError(name + ": " + std::to_string(expect - begin) + " point-runs, shard " + std::to_string(k) + "/" +
-                          std::to_string(n) + " has " + std::to_string(end - begin));
-    csv += text.substr(header.size());
-  }
+  const std::size_t n = shards.size();
+  for (std::size_t k = 1; k <= n; ++k)
+    csv += shardRowsText(plan, shards[k - 1].second, shards[k - 1].first, prov.fingerprint, k, n, rows);
   const fs::path dir(outDir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw vpWriteError("cannot create the folder '" + dir.string() + "': " + ec.message(), ec.value());
   const vpOutputLock lock(dir.string());
   writeFileAtomic(dir / "points.csv", csv);
   writeFileAtomic(dir / "summary.md", vpSweepSummary(plan, rows));
+  writeFileAtomic(dir / "provenance.txt", prov.text(csv));
 }
 
 bool runSweep(const vpSweepPlan &plan, const vpSweepOptions &opt)
@@ -630,8 +500,9 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
   };
   auto value = [](const std::string &x) { return x.empty() ? std::optional<double>() : std::optional<double>(std::strtod(x.c_str(), nullptr)); };
 
-  o << "# Sweep " << s.source_name << "\n\n";
-  o << "Configuration " << cfg.source_name;
+  const vpSweepProvenance prov = vpSweepProvenanceOf(s, cfg);
+  o << "# Sweep " << vpSweepInputName(s.source_name) << "\n\n";
+  o << "Configuration " << vpSweepInputName(cfg.source_name);
   if (!cfg.overrides.empty()) {
     o << " with";
     for (const auto &kv : cfg.overrides) o << " `--set " << kv.first << "=" << kv.second << "`";
@@ -639,7 +510,11 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
   o << "; case " << s.caseId << ", plant " << toString(s.plant) << ", "
     << (s.design == vpSweepSpec::Design::grid ? "grid" : "random") << " design of " << plan.points() << " points x "
     << s.arrays.size() << " arrays x " << s.laws.size() << " laws = " << plan.runs() << " point-runs, sweep seed "
-    << s.seed << " (each point's noise seed derived from it and the point index).\n\nAxes:\n\n";
+    << s.seed << " (each point's noise seed derived from it and the point index).\n\n"
+    << "Inputs (first 16 hex digits of the SHA-256 of their content; provenance.txt has them in full, with "
+       "points.csv's):";
+  for (const vpSweepInput &in : prov.inputs) o << " " << in.role << " `" << in.name << "` " << in.sha256.substr(0, 16) << ";";
+  o << " " << prov.tool << "; fingerprint " << prov.fingerprint.substr(0, 16) << ".\n\nAxes:\n\n";
   for (const auto &a : s.axes) {
     o << "- `" << a.key << "`: ";
     if (a.isRange && s.design == vpSweepSpec::Design::random)

@@ -78,6 +78,10 @@ struct SweepLoad {
     bool hasValues{false};  // (a range: vpSweepAxis::isRange)
     YAML::Node first, last;  // the nodes of the first and last values, for the messages
     std::string firstPath, lastPath;
+    std::vector<YAML::Node> nodes;  // values: each value's node (its line in the messages)
+    std::vector<bool> quoted;       // values: each value quoted or tagged !!str (a text)
+    YAML::Node node;                // the axis
+    std::string path;               // "sweep.axes[i]"
   };
   std::vector<AxisRead> axes;
 };
@@ -145,6 +149,8 @@ void readValues(SweepLoad &l, const Value &v, const Where &w)
                                    "' has a comma, quote or line break; allowed: a scalar value without them");
     }
     axis.values.push_back(items[i].Scalar());
+    ar.nodes.push_back(items[i]);
+    ar.quoted.push_back(isQuoted(items[i]));
   }
   ar.hasValues = true;
   ar.first = items.front();
@@ -192,8 +198,7 @@ void readCount(SweepLoad &l, const Value &v, const Where &w)
 }
 
 // One axis, once its keys are read: values or range (one of the two), its keys not set by another
-// axis, and its first and last values applied to a copy of the configuration (a bad key, or a
-// value out of its range, is refused before anything runs).
+// axis nor by --set (its values are checked by checkAxisValues, once the grid's size is known).
 void checkAxis(SweepLoad &l, const Where &w)
 {
   const vpSweepAxis &axis = axisOf(l, w);
@@ -223,19 +228,62 @@ void checkAxis(SweepLoad &l, const Where &w)
                "value '" + keys[k] + "' is repeated (also set by " + owner + "); allowed: each key in one axis only");
   }
 
-  auto check = [&](const std::string &v, const YAML::Node &vn, const std::string &vpath) {
-    std::vector<std::pair<std::string, std::string>> ov;
-    axisOverrides(axis, v, ov);
-    try {
-      withOverrides(*l.cfg, ov);
-    } catch (const vpConfigError &e) {
-      w.R.fail(vn, w.path, "axis '" + axis.key + "' with its value " + printable(v) + " (" + vpath +
-                               ") is refused by the configuration: " + e.what());
+  axisReadOf(l, w).node = w.node;
+  axisReadOf(l, w).path = w.path;
+  // A --set of a key the axis sets would be overridden at every point: refused.
+  for (const std::string &k : keys)
+    for (const auto &kv : l.cfg->overrides)
+      if (kv.first == k)
+        w.R.fail(w.node, w.path + ".key", "value '" + k + "' is also given by --set " + kv.first + "=" +
+                                              printable(kv.second) + " (the axis would override it at every point); "
+                                              "allowed: set a key in one place, the axis or --set");
+}
+
+// Every value of every axis (with its linked keys) applied alone to the configuration, as --set
+// would be, once the sweep's size is known to be allowed: a list's values (a random design draws
+// any of them); a grid range's values (all of them up to kMaxCheckedRange, else both ends and
+// kMaxCheckedRange evenly spaced ones); a random range's end points (it draws in between). A
+// quoted value is a text, as in --set key="'0'".
+constexpr std::size_t kMaxCheckedRange = 2000;
+void checkAxisValues(const Reader &R, SweepLoad &l)
+{
+  for (std::size_t a = 0; a < l.spec.axes.size(); ++a) {
+    const vpSweepAxis &axis = l.spec.axes[a];
+    const SweepLoad::AxisRead &ar = l.axes[a];
+    auto check = [&](const std::string &v, bool quoted, const YAML::Node &vn, const std::string &vpath) {
+      std::vector<std::pair<std::string, std::string>> ov;
+      std::string text = v;
+      if (quoted) {  // a single-quoted YAML scalar: ' doubled
+        text = "'";
+        for (const char c : v) text += c == '\'' ? std::string("''") : std::string(1, c);
+        text += "'";
+      }
+      axisOverrides(axis, text, ov);
+      try {
+        withOverrides(*l.cfg, ov);
+      } catch (const vpConfigError &e) {
+        R.fail(vn, vpath, "axis '" + axis.key + "' with its value " +
+                              (quoted ? "\"" + printable(v) + "\" (quoted: a text)" : printable(v)) +
+                              " is refused by the configuration: " + e.what());
+      }
+    };
+    if (axis.isRange && l.spec.design == vpSweepSpec::Design::random) {
+      check(num(axis.start), false, ar.first, ar.firstPath);
+      check(num(axis.stop), false, ar.last, ar.lastPath);
+    } else if (axis.isRange) {
+      const std::string rangePath = ar.firstPath.substr(0, ar.firstPath.rfind('.'));
+      const std::size_t n = axis.values.size();
+      const std::size_t step = n <= kMaxCheckedRange ? 1 : (n + kMaxCheckedRange - 1) / kMaxCheckedRange;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i % step != 0 && i + 1 != n) continue;
+        check(axis.values[i], false, i + 1 == n ? ar.last : ar.first,
+              i == 0 ? ar.firstPath : i + 1 == n ? ar.lastPath : rangePath + " (its value " + std::to_string(i) + ")");
+      }
+    } else {
+      for (std::size_t i = 0; i < axis.values.size(); ++i)
+        check(axis.values[i], ar.quoted[i], ar.nodes[i], indexPath(ar.path + ".values", i));
     }
-  };
-  check(axis.values.front(), ar.first, ar.firstPath);
-  if (axis.values.size() > 1)
-    check(axis.values.back(), ar.last, ar.lastPath);
+  }
 }
 
 // The schema of a sweep file (config/sweeps/*.yaml), in the order its keys are read (the design
@@ -334,9 +382,8 @@ SweepSchema makeSchema()
       l.axes.resize(v.size);
     };
     e.done = checkAxis;
-    e.doneDoc = "each axis has `values` or `range`, not both; each key is set by one axis only; every axis' "
-                "first and last values (with its linked keys) are accepted by the configuration, applied as "
-                "`--set` to the case's configuration";
+    e.doneDoc = "each axis has `values` or `range`, not both; each key is set by one axis only (and not by "
+                "`--set`)";
     s.add(e);
   }
   s.add(configKey("sweep.axes[].key", "the configuration key the axis sets",
@@ -396,6 +443,11 @@ SweepSchema makeSchema()
                  "the grid has " + fmtNum(points) + " points; allowed: at most " + std::to_string(kMaxPoints) +
                      " (fewer values, or design: random)");
       }});
+  s.rules.push_back(vpYamlSchema::Rule<SweepLoad>{
+      "every value of every axis (with its linked keys) is accepted by the configuration, applied alone as `--set` "
+      "(a quoted value as a text): each value of a list, each value of a grid's range (at most " +
+          std::to_string(kMaxCheckedRange) + " of them evenly spaced, the ends included), the ends of a random range",
+      [](const Reader &R, const YAML::Node &, SweepLoad &l) { checkAxisValues(R, l); }});
   return s;
 }
 

@@ -33,6 +33,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -42,6 +43,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 namespace vpYamlSchema
@@ -359,8 +361,14 @@ inline bool isDecimal(const std::string &s)
   return i == n;
 }
 
-/*! Is \p n a quoted scalar ("0.8", '0.8')? yaml-cpp tags a quoted scalar "!" and a plain one "?". */
-inline bool isQuoted(const YAML::Node &n) { return n.IsScalar() && n.Tag() == "!"; }
+/*! Is \p n a text by its writing: a quoted scalar ("0.8", '0.8'), which yaml-cpp tags "!" (a plain
+    one "?"), or a scalar tagged !!str (yaml-cpp: "tag:yaml.org,2002:str")? */
+inline bool isQuoted(const YAML::Node &n)
+{
+  return n.IsScalar() && (n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str");
+}
+/*! How \p n (isQuoted) is marked a text, for the messages. */
+inline const char *quotedHow(const YAML::Node &n) { return n.Tag() == "!" ? "quoted" : "tagged !!str"; }
 
 inline double readNumber(const Reader &R, const YAML::Node &n, const std::string &path, const Range &range,
                          const std::string &note = "")
@@ -372,8 +380,8 @@ inline double readNumber(const Reader &R, const YAML::Node &n, const std::string
     R.fail(n, path, "expected a number, got " + describe(n) + "; allowed: " + allowed);
   const std::string &s = n.Scalar();
   if (isQuoted(n))
-    R.fail(n, path, "value \"" + printable(s) + "\" is quoted, a text, not a number; allowed: " + allowed +
-                        " (write it without quotes)");
+    R.fail(n, path, "value \"" + printable(s) + "\" is " + quotedHow(n) + ", a text, not a number; allowed: " + allowed +
+                        " (write it without quotes or tag)");
   if (isYamlNonFinite(s))
     R.fail(n, path, "value " + s + " is not finite; allowed: " + allowed);
   if (!isDecimal(s))
@@ -399,8 +407,8 @@ inline long long readInteger(const Reader &R, const YAML::Node &n, const std::st
     R.fail(n, path, "expected an integer, got " + describe(n) + "; allowed: " + allowed);
   const std::string &s = n.Scalar();
   if (isQuoted(n))
-    R.fail(n, path, "value \"" + printable(s) + "\" is quoted, a text, not an integer; allowed: " + allowed +
-                        " (write it without quotes)");
+    R.fail(n, path, "value \"" + printable(s) + "\" is " + quotedHow(n) + ", a text, not an integer; allowed: " + allowed +
+                        " (write it without quotes or tag)");
   std::size_t i = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
   bool ok = i < s.size() && s.size() - i <= 19;
   for (std::size_t j = i; ok && j < s.size(); ++j)
@@ -574,13 +582,40 @@ inline void checkNesting(const std::string &text, const std::string &name)
 }
 
 /*! checkNesting, then YAML::Load; syntax errors give the line and column. */
+/*! Where a second YAML document of \p text starts (its line, from 1), 0 when there is none. The
+    events of the text are walked, two documents at most (YAML::LoadAll can loop forever on some
+    malformed inputs; one or two calls of HandleNextDocument cannot). */
+inline int secondDocumentLine(const std::string &text)
+{
+  struct Events : YAML::EventHandler {
+    int line{0};
+    void OnDocumentStart(const YAML::Mark &m) override { line = m.line + 1; }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark &, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark &, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark &, const std::string &, YAML::anchor_t, const std::string &) override {}
+    void OnSequenceStart(const YAML::Mark &, const std::string &, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark &, const std::string &, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  } events;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  if (!parser.HandleNextDocument(events)) return 0;
+  events.line = 0;
+  return parser.HandleNextDocument(events) ? std::max(1, events.line) : 0;
+}
+
 inline YAML::Node parseYaml(const std::string &text, const std::string &name)
 {
   checkNesting(text, name);
   if (text.find('\0') != std::string::npos)
     throw Error(name + ": the file holds a NUL byte; allowed: YAML text");
+  YAML::Node doc;
+  int second = 0;
   try {
-    return YAML::Load(text);
+    doc = YAML::Load(text);
+    second = secondDocumentLine(text);
   } catch (const YAML::Exception &e) {
     if (e.mark.line >= 0)
       throw Error(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
@@ -589,6 +624,10 @@ inline YAML::Node parseYaml(const std::string &text, const std::string &name)
   } catch (const std::exception &e) {
     throw Error(name + ": YAML error: " + e.what());
   }
+  // One document: a second one (after ---) would be ignored, its keys never seen.
+  if (second > 0)
+    throw Error(name + ":" + std::to_string(second) + ": a second YAML document (after '---'); allowed: one document per file");
+  return doc;
 }
 
 /*! The bytes of \p path, at most \p maxBytes: whatever the file is (a regular file, /dev/zero, a
@@ -598,7 +637,8 @@ inline YAML::Node parseYaml(const std::string &text, const std::string &name)
 inline std::string readTextFile(const std::string &path, std::size_t maxBytes = kMaxTextBytes)
 {
   const std::string allowed = "; allowed: a readable YAML file of at most " + std::to_string(maxBytes) + " bytes";
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO opens at once (and is refused below) instead of waiting for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     const int err = errno;
     struct stat st{};
@@ -613,6 +653,10 @@ inline std::string readTextFile(const std::string &path, std::size_t maxBytes = 
   struct stat st{};
   if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode))
     throw Error(path + ": is a folder, not a file" + allowed);
+  if (S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode))
+    throw Error(path + ": is a " + (S_ISFIFO(st.st_mode) ? "FIFO (named pipe)" : "socket") + ", not a file" + allowed);
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) (void)::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   std::string text;
   const std::size_t cap = maxBytes + 1;  // one byte more tells "too large" from "exactly the limit"
   std::vector<char> buf(64 * 1024);

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -88,6 +90,32 @@ TEST(InputSchemaConfig, QuotedNumbersAreRefusedWithKeyAndLine)
   EXPECT_TRUE(contains(configError(edited(paper, "end_on_convergence: false", "end_on_convergence: \"false\"")),
                        "is not a boolean"));
   EXPECT_TRUE(contains(overrideError({"control.lambda=\"0.8\""}), "quoted"));
+}
+
+// A scalar tagged !!str is a text too, as a quoted one.
+TEST(InputSchemaConfig, StrTaggedNumbersAreTexts)
+{
+  const std::string paper = readBytes(kPaperPath);
+  const std::string t = edited(paper, "lambda: 0.8", "lambda: !!str 0.8");
+  const std::string msg = configError(t);
+  EXPECT_TRUE(contains(msg, "cfg.yaml:" + std::to_string(lineOf(t, "lambda: !!str")) + ": key 'control.lambda'")) << msg;
+  EXPECT_TRUE(contains(msg, "tagged !!str, a text, not a number")) << msg;
+  EXPECT_TRUE(contains(configError(edited(paper, "seed: 1", "seed: !!str 1")), "not an integer"));
+  EXPECT_TRUE(contains(overrideError({"control.lambda=!!str 0.8"}), "tagged !!str"));
+}
+
+// A second YAML document was ignored: its keys (here a negative gain) never seen.
+TEST(InputSchemaConfig, SecondDocumentIsRefused)
+{
+  const std::string paper = readBytes(kPaperPath);
+  const std::string t = paper + "---\ncontrol:\n  lambda: -5\n";
+  const std::string msg = configError(t);
+  const long secondLine = std::count(paper.begin(), paper.end(), '\n') + 1;  // the '---' after the file
+  EXPECT_TRUE(contains(msg, "cfg.yaml:" + std::to_string(secondLine) + ": a second YAML document")) << msg;
+  EXPECT_TRUE(contains(msg, "allowed: one document per file")) << msg;
+  EXPECT_TRUE(contains(configError(paper + "---\n"), "a second YAML document")) << "an empty one too";
+  EXPECT_EQ(configError("---\n" + paper), "") << "a document start marker alone is one document";
+  EXPECT_EQ(configError(paper + "...\n"), "") << "a document end marker alone is one document";
 }
 
 // An array name that is not a valid name was refused without the line it is on.
@@ -250,6 +278,10 @@ TEST(InputSchemaPanda, AsStrictAsTheConfiguration)
         << e.getStringMessage();
   }
   EXPECT_EQ(pandaError("name: franka_panda", "name: franka_panda"), "") << "the real file loads";
+  // A second document (here a much lower speed limit) was ignored.
+  int line = 0;
+  const std::string second = pandaError("name: franka_panda", "name: franka_panda\n---\nlimits: {v_max: 0.02}", &line);
+  EXPECT_TRUE(contains(second, "panda.yaml:" + std::to_string(line + 1) + ": a second YAML document")) << second;
 }
 
 // ---- sweep files ----------------------------------------------------------------------------
@@ -321,7 +353,14 @@ TEST(InputSchemaCli, BadInputFilesExit2AndWriteNothing)
   const AppRun set = runCase("--all --set contrl.lambda=1 -o " + shellQuote(dir / "c"), dir);
   EXPECT_EQ(set.code, 2) << set.err;
   EXPECT_TRUE(contains(set.err, "(--set contrl.lambda=1)")) << set.err;
-  for (const char *o : {"a", "b", "c"}) EXPECT_FALSE(fs::exists(dir / o)) << o;
+  // A FIFO as -c is refused at once (it blocked forever, waiting for a writer).
+  const fs::path fifo = dir / "paper.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const AppRun pipe = vpprox_test::runExe("/usr/bin/timeout", "20 " + shellQuote(VPPROX_CASE_EXE) + " -c " + shellQuote(fifo) +
+                                                                  " --all -o " + shellQuote(dir / "d"), dir);
+  EXPECT_EQ(pipe.code, 2) << pipe.err;
+  EXPECT_TRUE(contains(pipe.err, "paper.fifo: is a FIFO (named pipe), not a file")) << pipe.err;
+  for (const char *o : {"a", "b", "c", "d"}) EXPECT_FALSE(fs::exists(dir / o)) << o;
 }
 
 // ---- generated documentation ----------------------------------------------------------------

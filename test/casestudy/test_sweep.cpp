@@ -15,6 +15,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -135,20 +137,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"bad-axis-key",
                  "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_eror_deg\n"
                  "      values: [0, 10]\n",
-                 {"key 'sweep.axes[0]'", "cases[id=4].normal_eror_deg", "refused by the configuration",
+                 {"key 'sweep.axes[0].values[0]'", "cases[id=4].normal_eror_deg", "refused by the configuration",
                   "did you mean"}},
         BadSweep{"bad-axis-value",
                  "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
                  "      values: [0, 95]\n",
-                 {"key 'sweep.axes[0]'", "value 95", "sweep.axes[0].values[1]", "out of range"}},
+                 {"key 'sweep.axes[0].values[1]'", "value 95", "out of range"}},
         BadSweep{"bad-range-start",
                  "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: control.lambda\n"
                  "      range: {start: -1, stop: 1, count: 3}\n",
-                 {"key 'sweep.axes[0]'", "sweep.axes[0].range.start", "control.lambda", "out of range"}},
+                 {"key 'sweep.axes[0].range.start'", "control.lambda", "out of range"}},
         BadSweep{"bad-linked-key",
                  "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
                  "      values: [0, 10]\n      linked: [{key: initial.rx_dg, factor: 1}]\n",
-                 {"key 'sweep.axes[0]'", "initial.rx_dg", "refused by the configuration"}},
+                 {"key 'sweep.axes[0].values[0]'", "initial.rx_dg", "refused by the configuration"}},
         BadSweep{"linked-not-numeric",
                  "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
                  "      values: [0, ten]\n      linked: [{key: initial.rx_deg}]\n",
@@ -181,6 +183,48 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"seed-out-of-range", "sweep:\n  case: 4\n  plant: kinematic\n  seed: -1\n" AXIS_THETA,
                  {"key 'sweep.seed'", "out of range"}},
         BadSweep{"yaml-syntax", "sweep:\n  case: 4\n  plant: [kinematic\n", {"YAML syntax error"}},
+        // Every value of an axis is checked with the file, exactly as a --set would be (exit 2 naming
+        // the axis, the value and its index), not only the first and the last one.
+        BadSweep{"middle-name",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_estimate\n"
+                 "      values: [rotated_true, bogus_name, fitted]\n",
+                 {"key 'sweep.axes[0].values[1]'", "bogus_name", "cases[id=4].normal_estimate"}},
+        BadSweep{"middle-number",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
+                 "      values: [0, 95, 10]\n",
+                 {"key 'sweep.axes[0].values[1]'", "value 95", "out of range"}},
+        BadSweep{"middle-nan",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
+                 "      values: [0, .nan, 10]\n",
+                 {"key 'sweep.axes[0].values[1]'", "not finite"}},
+        BadSweep{"middle-huge",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
+                 "      values: [0, 1e308, 10]\n",
+                 {"key 'sweep.axes[0].values[1]'", "out of range"}},
+        BadSweep{"middle-seed",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: sensors.seed\n      values: [1, 1.5, 2]\n",
+                 {"key 'sweep.axes[0].values[1]'", "not an integer"}},
+        BadSweep{"random-draws-bad-name",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  design: random\n  points: 3\n  axes:\n"
+                 "    - key: cases[id=4].normal_estimate\n      values: [rotated_true, fitted, bogus]\n",
+                 {"key 'sweep.axes[0].values[2]'", "bogus"}},
+        // Numbers are numbers: a quoted or !!str value is a text, refused where a number is expected.
+        BadSweep{"quoted-numbers",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
+                 "      values: [\"0\", \"10\"]\n",
+                 {"key 'sweep.axes[0].values[0]'", "quoted", "not a number"}},
+        BadSweep{"str-tagged-number",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
+                 "      values: [0, !!str 10]\n",
+                 {"key 'sweep.axes[0].values[1]'", "not a number"}},
+        BadSweep{"str-tagged-seed", "sweep:\n  case: 4\n  plant: kinematic\n  seed: !!str 3\n" AXIS_THETA,
+                 {"key 'sweep.seed'", "tagged !!str", "not an integer"}},
+        BadSweep{"second-document", "sweep:\n  case: 4\n  plant: kinematic\n" AXIS_THETA "---\nsweep:\n  case: 1\n",
+                 {":7: a second YAML document", "one document per file"}},
+        BadSweep{"key-linked-to-itself",
+                 "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: initial.rx_deg\n      values: [0, 10]\n"
+                 "      linked: [{key: initial.rx_deg, factor: 2}]\n",
+                 {"key 'sweep.axes[0].key'", "repeated (also set by sweep.axes[0])"}},
         BadSweep{"grid-too-large",
                  "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n"
                  "    - {key: initial.rx_deg, range: {start: -10, stop: 10, count: 1001}}\n"
@@ -216,6 +260,12 @@ TEST(Sweep, BadSetAndMissingFilesAreRefused)
   EXPECT_NE(r.err.find("none.yaml: cannot open"), std::string::npos) << r.err;
   r = run(VPPROX_SWEEP_EXE, "-s " + q(file), dir);  // no -o
   EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(out));
+  // A --set of a key an axis sets would be overridden at every point: refused, naming both.
+  r = sweep(file, out, "--set cases[id=4].normal_error_deg=5", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("key 'sweep.axes[0].key'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("also given by --set cases[id=4].normal_error_deg=5"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -472,7 +522,7 @@ TEST(Sweep, JournalOfAnotherSweepIsRefused)
   EXPECT_FALSE(fs::exists(out / "points.csv"));
   // The same sweep with other overrides is another sweep.
   fs::remove(out / "points.journal.csv");
-  ASSERT_EQ(sweep(file, out, "--set control.duration_s=2 --set cases[id=4].normal_error_deg=5", dir).code, 0);
+  ASSERT_EQ(sweep(file, out, "--set control.duration_s=2 --set control.lambda=0.5", dir).code, 0);
   writeText(out / "points.journal.csv", "not a journal\n");
   r = sweep(file, out, "--set control.duration_s=2", dir);
   EXPECT_EQ(r.code, 2);
@@ -488,6 +538,384 @@ TEST(Sweep, WriteErrorExitsThree)
   const AppRun r = sweep(file, dir / "plain-file" / "out", "--set control.duration_s=2", dir);
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find((dir / "plain-file" / "out").string()), std::string::npos) << r.err;
+}
+
+// ------------------------------------------------------------------------------------------
+// Provenance and integrity: every row traceable to the content of its inputs; a journal or a
+// shard edited, duplicated, reordered, torn or of other inputs is refused (file, line, what).
+// ------------------------------------------------------------------------------------------
+
+namespace
+{
+// SHA-256 of a file by coreutils' sha256sum (independent of the tool's OpenSSL).
+std::string sha256sum(const fs::path &file, const fs::path &dir)
+{
+  const AppRun r = run("/usr/bin/sha256sum", q(file), dir);
+  return r.code == 0 ? r.out.substr(0, 64) : "sha256sum failed: " + r.err;
+}
+
+std::vector<std::string> lines(const std::string &text)
+{
+  std::vector<std::string> v;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    v.push_back(text.substr(pos, eol - pos));
+    pos = eol + 1;
+  }
+  return v;
+}
+std::string joinLines(const std::vector<std::string> &v)
+{
+  std::string s;
+  for (const auto &l : v) s += l + "\n";
+  return s;
+}
+
+// 100 point-runs of 10 simulated s on the kinematic plant (about a second on one core).
+const char *kResumeSweep = "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
+                           "      range: {start: -24, stop: 24, count: 25}\n";
+
+// Starts the sweep of \p file into \p out on one thread and kills it (SIGKILL) once its journal
+// holds at least \p rows finished point-runs. False when it finished first.
+bool killMidSweep(const fs::path &file, const fs::path &out, std::size_t rows)
+{
+  const fs::path journal = out / "points.journal.csv";
+  const pid_t pid = ::fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(VPPROX_SWEEP_EXE, VPPROX_SWEEP_EXE, "-c", kConfig.c_str(), "-s", file.c_str(), "-o", out.c_str(), "--jobs",
+            "1", static_cast<char *>(nullptr));
+    ::_exit(127);
+  }
+  bool killed = false;
+  for (int i = 0; i < 20000 && !killed; ++i) {
+    const std::string j = readBytes(journal);
+    if (static_cast<std::size_t>(std::count(j.begin(), j.end(), '\n')) >= 2 + rows) {
+      ::kill(pid, SIGKILL);
+      killed = true;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return killed && WIFSIGNALED(status);
+}
+
+// Every row line of a journal: its fields, then a 16-hex-digit checksum.
+void expectWholeJournal(const std::string &journal, std::size_t fields)
+{
+  const std::vector<std::string> v = lines(journal);
+  ASSERT_GE(v.size(), 2u);
+  EXPECT_EQ(journal.back(), '\n');
+  std::set<std::string> seen;
+  for (std::size_t i = 2; i < v.size(); ++i) {
+    const std::string &l = v[i];
+    EXPECT_EQ(static_cast<std::size_t>(std::count(l.begin(), l.end(), ',')), fields) << "line " << i + 1 << ": " << l;
+    const std::string check = l.substr(l.rfind(',') + 1);
+    EXPECT_EQ(check.size(), 16u) << "line " << i + 1 << ": " << l;
+    EXPECT_EQ(check.find_first_not_of("0123456789abcdef"), std::string::npos) << l;
+    EXPECT_TRUE(seen.insert(l.substr(0, l.find(',', l.find(',', l.find(',') + 1) + 1))).second) << "repeated: " << l;
+  }
+}
+}  // namespace
+
+TEST(Sweep, ProvenanceNamesEveryInputByItsContent)
+{
+  const TempDir dir("provenance");
+  const fs::path file = dir / "grid.yaml", out = dir / "out";
+  writeText(file, kSmallGrid);
+  const AppRun r = sweep(file, out, "--set control.duration_s=2", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string prov = readBytes(out / "provenance.txt");
+  // The sweep file by its path relative to the repository (the test folder may be inside it).
+  const fs::path rel = fs::weakly_canonical(file).lexically_relative(fs::weakly_canonical(VPPROX_SOURCE_DIR));
+  const std::string sweepName = rel.empty() || rel.string().rfind("..", 0) == 0 ? "grid.yaml" : rel.string();
+  const std::string panda = std::string(VPPROX_SOURCE_DIR) + "/data/panda.yaml";
+  for (const std::string &line :
+       {"input config config/paper.yaml sha256 " + sha256sum(kConfig, dir), "input sweep " + sweepName + " sha256 " + sha256sum(file, dir),
+        "input robot data/panda.yaml sha256 " + sha256sum(panda, dir), std::string("set control.duration_s=2"),
+        "output points.csv sha256 " + sha256sum(out / "points.csv", dir) + " rows 24", std::string("tool vpprox_sweep ")})
+    EXPECT_NE(prov.find(line), std::string::npos) << "'" << line << "' in:\n" << prov;
+  EXPECT_NE(prov.find("\nfingerprint "), std::string::npos) << prov;
+  // The summary names the inputs relative to the repository, with their hash, never by an absolute path.
+  const std::string summary = readBytes(out / "summary.md");
+  EXPECT_EQ(summary.rfind("# Sweep " + sweepName + "\n", 0), 0u) << summary.substr(0, 80);
+  EXPECT_NE(summary.find("`config/paper.yaml` " + sha256sum(kConfig, dir).substr(0, 16)), std::string::npos) << summary;
+  EXPECT_NE(summary.find("`data/panda.yaml` " + sha256sum(panda, dir).substr(0, 16)), std::string::npos) << summary;
+  EXPECT_EQ(summary.find(static_cast<const fs::path &>(dir).string()), std::string::npos) << "an absolute path in: " << summary;
+  EXPECT_EQ(summary.find(VPPROX_SOURCE_DIR), std::string::npos) << "an absolute path in: " << summary;
+}
+
+TEST(Sweep, FingerprintCoversTheRobotDataFileContent)
+{
+  const vpCaseConfig cfg = loadCaseConfig(kConfig);
+  const vpSweepSpec spec = loadSweepFromString(kSmallGrid, "grid.yaml", cfg);
+  const vpSweepProvenance a = vpSweepProvenanceOf(spec, cfg);
+  ASSERT_EQ(a.inputs.size(), 3u);
+  EXPECT_EQ(a.inputs[2].role, "robot");
+  EXPECT_EQ(a.inputs[2].name, "data/panda.yaml");
+  EXPECT_EQ(a.fingerprint, vpSweepProvenanceOf(spec, cfg).fingerprint) << "a fixed function of the inputs";
+  // Another robot data file (here: another file of the repository) is another sweep, and the
+  // parts say it is the robot's.
+  vpCaseConfig other = cfg;
+  applyOverride(other, "robot.model_file", "config/paper.yaml");
+  other.overrides = cfg.overrides;  // the same --set values: only the robot file's content differs
+  const vpSweepProvenance b = vpSweepProvenanceOf(spec, other);
+  EXPECT_EQ(b.inputs[2].sha256, a.inputs[0].sha256) << "the hash of config/paper.yaml's content";
+  EXPECT_NE(a.fingerprint, b.fingerprint);
+  const std::string pa = a.parts(), pb = b.parts();
+  EXPECT_NE(pa.substr(pa.find(" robot=")), pb.substr(pb.find(" robot=")));
+  EXPECT_EQ(pa.substr(pa.find(" tool="), pa.find(" robot=") - pa.find(" tool=")),
+            pb.substr(pb.find(" tool="), pb.find(" robot=") - pb.find(" tool=")));
+}
+
+TEST(Sweep, EditedJournalsAreRefusedNamingTheLine)
+{
+  const TempDir dir("edited-journal");
+  const fs::path file = dir / "theta.yaml", src = dir / "killed";
+  writeText(file, kResumeSweep);
+  ASSERT_TRUE(killMidSweep(file, src, 6)) << "the sweep finished before it could be killed";
+  std::string journal = readBytes(src / "points.journal.csv");
+  journal = journal.substr(0, journal.rfind('\n') + 1);  // without a torn last line
+  const std::vector<std::string> j = lines(journal);
+  ASSERT_GE(j.size(), 2u + 6u);
+  expectWholeJournal(journal, 13);
+
+  const std::string row = j[2];  // line 3: the first point-run
+  auto field = [&](const std::string &l, std::size_t k) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    return f[k];
+  };
+  auto withField = [&](const std::string &l, std::size_t k, const std::string &v) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    f[k] = v;
+    std::string o;
+    for (std::size_t i = 0; i < f.size(); ++i) o += (i ? "," : "") + f[i];
+    return o;
+  };
+  const std::string status = field(row, 4);
+  struct Edit {
+    const char *name;
+    std::string text;
+    std::vector<std::string> expected;
+  };
+  std::vector<std::string> dup = j, dupOther = j, movedTorn = j;
+  dup.push_back(row);                            // the same line twice
+  dupOther.push_back(withField(row, 6, "0.5"));  // the same point-run with another value
+  movedTorn[3] = movedTorn[3].substr(0, movedTorn[3].size() / 2);  // a torn line that is not the last
+  std::string crlf;
+  for (const auto &l : j) crlf += l + "\r\n";
+  std::vector<std::string> head = j;
+  head[0] = head[0].substr(0, head[0].find(" robot=")) + " robot=0000000000000000" +
+            head[0].substr(head[0].find(" sets="));
+  std::vector<std::string> tool = j;
+  tool[0] = tool[0].substr(0, tool[0].find(" tool=")) + " tool=0.0.1" + tool[0].substr(tool[0].find(" config="));
+  const std::string robotHash = j[0].substr(j[0].find(" robot=") + 7, 16);
+  std::vector<Edit> edits{
+      {"bogus-status", joinLines([&] { auto v = j; v[2] = withField(row, 4, "bogus"); return v; }()),
+       {"points.journal.csv:3: the checksum", "status 'bogus'"}},
+      {"other-status",
+       joinLines([&] { auto v = j; v[2] = withField(row, 4, status == "diverged" ? "converged" : "diverged"); return v; }()),
+       {"points.journal.csv:3: the checksum", "edited or corrupted"}},
+      {"final-error", joinLines([&] { auto v = j; v[2] = withField(row, 6, "0.5"); return v; }()),
+       {"points.journal.csv:3: the checksum"}},
+      {"final-error-nan", joinLines([&] { auto v = j; v[2] = withField(row, 6, "nan"); return v; }()),
+       {"points.journal.csv:3: the checksum", "not a finite number"}},
+      {"duplicated", joinLines(dup), {"points.journal.csv:" + std::to_string(dup.size()) + ":", "again (already at line 3)"}},
+      {"duplicated-other-values", joinLines(dupOther), {"points.journal.csv:" + std::to_string(dupOther.size()) + ": the checksum"}},
+      {"torn-in-the-middle", joinLines(movedTorn), {"points.journal.csv:4:"}},
+      {"crlf", crlf, {"points.journal.csv:1: journal of another sweep", "CR LF"}},
+      {"robot-changed", joinLines(head), {"points.journal.csv:1: journal of another sweep", "robot (0000000000000000 -> " + robotHash + ")"}},
+      {"tool-changed", joinLines(tool), {"points.journal.csv:1: journal of another sweep", "tool (0.0.1 -> "}},
+  };
+  for (const Edit &e : edits) {
+    SCOPED_TRACE(e.name);
+    const fs::path out = dir / e.name;
+    fs::create_directories(out);
+    writeText(out / "points.journal.csv", e.text);
+    const AppRun r = sweep(file, out, "", dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    for (const std::string &x : e.expected) EXPECT_NE(r.err.find(x), std::string::npos) << "'" << x << "' in: " << r.err;
+    EXPECT_EQ(r.err.find("this command: "), std::string::npos) << "names what differs: " << r.err;
+    EXPECT_EQ(readBytes(out / "points.journal.csv"), e.text) << "left as it was";
+    EXPECT_FALSE(fs::exists(out / "points.csv"));
+  }
+  // Another --set is another sweep, and the message says the --set values changed.
+  const fs::path out = dir / "other-set";
+  fs::create_directories(out);
+  writeText(out / "points.journal.csv", journal);
+  const AppRun r = sweep(file, out, "--set control.lambda=0.5", dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("changed: sets ("), std::string::npos) << r.err;
+}
+
+TEST(Sweep, KilledResumedAndKilledAgainKeepsEveryLineWhole)
+{
+  const TempDir dir("killed-twice");
+  const fs::path file = dir / "theta.yaml", out = dir / "out", journal = out / "points.journal.csv";
+  writeText(file, kResumeSweep);
+  ASSERT_EQ(sweep(file, dir / "ref", "--jobs 2", dir).code, 0);
+  ASSERT_TRUE(killMidSweep(file, out, 5));
+  {
+    std::ofstream f(journal, std::ios::app | std::ios::binary);
+    f << "7,minimal,classi";  // a torn last line, as a crash in the middle of a write leaves it
+  }
+  const std::size_t first = lines(readBytes(journal)).size();
+  ASSERT_TRUE(killMidSweep(file, out, first + 5 - 2)) << "the resumed sweep finished before it could be killed";
+  std::string j = readBytes(journal);
+  j = j.substr(0, j.rfind('\n') + 1);
+  expectWholeJournal(j, 13);  // the torn line was dropped, not glued to the next one
+  EXPECT_EQ(j.find("classi\n"), std::string::npos);
+  const AppRun resumed = sweep(file, out, "--jobs 2", dir);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(readBytes(out / "points.csv"), readBytes(dir / "ref" / "points.csv"));
+  EXPECT_EQ(readBytes(out / "summary.md"), readBytes(dir / "ref" / "summary.md"));
+}
+
+TEST(Sweep, MergeRefusesEditedMovedDuplicatedOrRepeatedShards)
+{
+  const TempDir dir("merge");
+  const fs::path file = dir / "grid.yaml", sh = dir / "sh";
+  writeText(file, kSmallGrid);
+  const std::string set = "--set control.duration_s=2";
+  ASSERT_EQ(sweep(file, dir / "one", set, dir).code, 0);
+  for (const char *k : {"1/2", "2/2"}) ASSERT_EQ(sweep(file, sh, set + " --shard " + k, dir).code, 0);
+  // merge -o into a folder that does not exist yet: created, the same bytes as one run.
+  AppRun r = run(VPPROX_SWEEP_EXE, "merge " + q(sh) + " -o " + q(dir / "new" / "merged"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(readBytes(dir / "new" / "merged" / "points.csv"), readBytes(dir / "one" / "points.csv"));
+  EXPECT_EQ(readBytes(dir / "new" / "merged" / "summary.md"), readBytes(dir / "one" / "summary.md"));
+  EXPECT_EQ(readBytes(dir / "new" / "merged" / "provenance.txt"), readBytes(dir / "one" / "provenance.txt"));
+
+  const fs::path s2 = sh / "shard-2-of-2" / "points.csv";
+  const std::string good = readBytes(s2);
+  const std::vector<std::string> v = lines(good);
+  ASSERT_GE(v.size(), 4u);
+  auto edited = [&](std::size_t line, const std::string &from, const std::string &to) {
+    std::vector<std::string> w = v;
+    const std::size_t at = w[line - 1].find(from);
+    if (at != std::string::npos) w[line - 1].replace(at, from.size(), to);
+    return joinLines(w);
+  };
+  std::vector<std::string> swapped = v, duplicated = v;
+  std::swap(swapped[1], swapped[2]);
+  duplicated.insert(duplicated.begin() + 2, v[1]);
+  struct Edit {
+    const char *name;
+    std::string text;
+    std::vector<std::string> expected;
+  };
+  const std::vector<Edit> edits{
+      {"status", edited(2, ",not-converged,", ",converged,"), {"shard-2-of-2/points.csv:2: the checksum"}},
+      {"value", edited(3, ",0.", ",0.9"), {"shard-2-of-2/points.csv:3: the checksum"}},
+      {"swapped", joinLines(swapped), {"shard-2-of-2/points.csv:2: point-run", "in order"}},
+      {"duplicated", joinLines(duplicated), {"shard-2-of-2/points.csv:3: point-run", "in order"}},
+      {"truncated", joinLines(std::vector<std::string>(v.begin(), v.end() - 1)), {"lines missing"}},
+  };
+  for (const Edit &e : edits) {
+    SCOPED_TRACE(e.name);
+    writeText(s2, e.text);
+    r = run(VPPROX_SWEEP_EXE, "merge " + q(sh) + " -o " + q(dir / e.name), dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    for (const std::string &x : e.expected) EXPECT_NE(r.err.find(x), std::string::npos) << "'" << x << "' in: " << r.err;
+    EXPECT_FALSE(fs::exists(dir / e.name / "points.csv"));
+  }
+  writeText(s2, good);
+  // A shard given twice.
+  r = run(VPPROX_SWEEP_EXE, "merge " + q(sh / "shard-1-of-2") + " " + q(sh / "shard-1-of-2") + " " + q(sh / "shard-2-of-2") +
+                                " -o " + q(dir / "twice"),
+          dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("shard 1/2 given twice"), std::string::npos) << r.err;
+  // A shard of other inputs: the message says which.
+  ASSERT_EQ(sweep(file, dir / "other", set + " --set control.lambda=0.5 --shard 2/2", dir).code, 0);
+  r = run(VPPROX_SWEEP_EXE, "merge " + q(sh / "shard-1-of-2") + " " + q(dir / "other" / "shard-2-of-2") + " -o " + q(dir / "mixed"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("changed: sets ("), std::string::npos) << r.err;
+  // Unbounded or absurd shard files: refused at once, nothing allocated from them.
+  fs::remove(s2);
+  fs::create_symlink("/dev/zero", s2);
+  r = run(VPPROX_SWEEP_EXE, "merge " + q(sh) + " -o " + q(dir / "zero"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+  fs::remove(s2);
+  writeText(s2, good);
+  const std::string info = readBytes(sh / "shard-1-of-2" / "shard.txt");
+  for (const std::string head : {"vpprox_sweep shard 1/2000000000", "vpprox_sweep shard 4294967298/4294967299",
+                                 "vpprox_sweep shard 0/2", "vpprox_sweep shard 1/"}) {
+    SCOPED_TRACE(head);
+    writeText(sh / "shard-1-of-2" / "shard.txt", head + info.substr(info.find('\n')));
+    r = run(VPPROX_SWEEP_EXE, "merge " + q(sh) + " -o " + q(dir / "absurd"), dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("shard.txt:1: '" + head + "' is not a shard description"), std::string::npos) << r.err;
+  }
+  writeText(sh / "shard-1-of-2" / "shard.txt", info + "\n" + std::string(2 << 20, 'x') + "\n");
+  r = run(VPPROX_SWEEP_EXE, "merge " + q(sh) + " -o " + q(dir / "absurd"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("more than 1048576 bytes"), std::string::npos) << r.err;
+}
+
+TEST(Sweep, ShardOutputAndConfigOptionsAreChecked)
+{
+  const TempDir dir("options");
+  const fs::path file = dir / "grid.yaml", out = dir / "out";
+  writeText(file, kSmallGrid);
+  for (const std::string shard : {"''", "0/3", "3/2", "4294967298/4294967299", "1/100001", "1/2x", "/2", "1/"}) {
+    SCOPED_TRACE(shard);
+    const AppRun r = sweep(file, out, "--shard " + shard, dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("allowed: k/N with 1 <= k <= N <= 100000"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  AppRun r = run(VPPROX_SWEEP_EXE, "-c " + q(kConfig) + " -s " + q(file) + " -o ''", dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o ''"), std::string::npos) << r.err;
+  r = run(VPPROX_SWEEP_EXE, "merge " + q(dir) + " -o ''", dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  // A FIFO as -c is refused at once, not waited on.
+  const fs::path fifo = dir / "config.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  r = run("/usr/bin/timeout", "20 " + q(VPPROX_SWEEP_EXE) + " -c " + q(fifo) + " -s " + q(file) + " -o " + q(out), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("config.fifo: is a FIFO"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Sweep, TimeToConvergeOnlyForConvergedRuns)
+{
+  // Case 4, the new law, theta -30 and -29: the error is below the threshold at the end, but not
+  // for the whole hold time: not-converged, and then no time to converge.
+  const TempDir dir("time-to-converge");
+  const fs::path file = dir / "ttc.yaml", out = dir / "out";
+  writeText(file, "sweep:\n  case: 4\n  plant: kinematic\n  arrays: [minimal]\n  laws: [new]\n  axes:\n"
+                  "    - key: cases[id=4].normal_error_deg\n      values: [-30, -29, 0]\n");
+  const AppRun r = sweep(file, out, "", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table t = readTable(out / "points.csv");
+  std::size_t notConverged = 0, converged = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.get(i, "status") == "converged") {
+      ++converged;
+      EXPECT_FALSE(t.get(i, "time_to_converge_s").empty()) << i;
+    } else {
+      ++notConverged;
+      EXPECT_EQ(t.get(i, "time_to_converge_s"), "") << i << ": " << t.get(i, "status");
+    }
+  }
+  EXPECT_GE(notConverged, 1u);
+  EXPECT_GE(converged, 1u);
 }
 
 // ------------------------------------------------------------------------------------------

@@ -6,6 +6,9 @@
 //   '%' : the rest is a robot data file (data/panda.yaml), walked with its schema
 //         (src/sim/vpPandaModelSchema.h; the model's own checks, with ViSP, are not linked here)
 //   '@' : the rest is a sweep file (config/sweeps/*.yaml), loaded against config/paper.yaml
+//   '#' : the rest is a journal (points.journal.csv) of a small fixed sweep, read back
+//   '$' : the rest is a shard's points.csv (shard 1 of 2 of that sweep), read back
+//   '&' : the rest is a shard folder's shard.txt
 //   else: the whole input is a YAML document given to loadCaseConfigFromString.
 // The only exceptions allowed out of the loaders are vpConfigError and vpYamlSchema::Error:
 // anything else (a yaml-cpp exception, std::out_of_range, ...) escapes, std::terminate aborts and
@@ -13,6 +16,7 @@
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpSweep.h>
 
+#include "../../src/casestudy/vpSweepDetail.h"
 #include "../../src/sim/vpPandaModelSchema.h"
 
 #include <cmath>
@@ -36,6 +40,18 @@ const vpCaseConfig *paperConfig()
   }();
   return cfg;
 }
+
+// A small sweep (2 points x 2 arrays x 2 laws) whose journal and shards the readers check.
+const vpSweepPlan *smallPlan()
+{
+  static const vpSweepPlan *plan = [] {
+    const std::string text = "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: initial.rz_deg\n"
+                             "      values: [0, 10]\n";
+    return new vpSweepPlan(*paperConfig(), loadSweepFromString(text, "small.yaml", *paperConfig()));
+  }();
+  return plan;
+}
+const std::string kFingerprint(64, 'a');
 
 // A validated configuration never holds a non-finite number or an out-of-range essential.
 void checkInvariants(const vpCaseConfig &c)
@@ -106,6 +122,36 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
       for (const auto &a : s.axes)
         if (a.values.empty() && !(std::isfinite(a.start) && std::isfinite(a.stop)))
           std::abort();
+    } catch (const vpConfigError &) {
+    }
+    return 0;
+  }
+  if (!input.empty() && input[0] == '#') {
+    // The rows read back must be rows of the plan, each at most once, in the range.
+    try {
+      const std::string magic = std::string(vpSweepDetail::kJournalMagic) + "fingerprint=" + kFingerprint;
+      const vpSweepDetail::vpSweepJournalRead js =
+          vpSweepDetail::readJournalText(*smallPlan(), input.substr(1), "journal", magic, kFingerprint, 0, smallPlan()->runs());
+      std::size_t done = 0;
+      for (const auto &l : js.lines) done += l.empty() ? 0 : 1;
+      if (done != js.done || js.complete > js.size || js.lines.size() != smallPlan()->runs()) std::abort();
+    } catch (const vpConfigError &) {
+    }
+    return 0;
+  }
+  if (!input.empty() && input[0] == '$') {
+    try {
+      std::vector<vpSweepRow> rows;
+      vpSweepDetail::shardRowsText(*smallPlan(), input.substr(1), "points.csv", kFingerprint, 1, 2, rows);
+      if (rows.size() != vpSweepShardRange(smallPlan()->runs(), 1, 2).second) std::abort();
+    } catch (const vpConfigError &) {
+    }
+    return 0;
+  }
+  if (!input.empty() && input[0] == '&') {
+    try {
+      const vpSweepDetail::vpSweepShardInfo info = vpSweepDetail::parseShardInfo(input.substr(1), "shard.txt");
+      if (info.k < 1 || info.k > info.n || info.n > vpSweepDetail::kMaxShards) std::abort();
     } catch (const vpConfigError &) {
     }
     return 0;

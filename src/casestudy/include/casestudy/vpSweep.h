@@ -81,8 +81,9 @@ struct vpSweepSpec {
 };
 
 /*! Loads and validates the sweep file \p path against \p cfg: every key (type, range, unknown keys
-    with a suggestion), the case, arrays and laws named, and each axis key applied with its first
-    and last value to a copy of \p cfg (applyOverride), so that a bad key or value is refused here,
+    with a suggestion), the case, arrays and laws named, no axis key also given by --set (in
+    cfg.overrides), and each axis key applied with each of its values (a random range: its ends)
+    to a copy of \p cfg (applyOverride), so that a bad key or value is refused here,
     before anything runs. \throw vpConfigError naming the file (and line), the key, the value and
     what is allowed. */
 vpSweepSpec loadSweep(const std::string &path, const vpCaseConfig &cfg);
@@ -146,16 +147,45 @@ std::string vpSweepRowText(const vpSweepRow &row);
 std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run, const vpCaseConfig *cfgPoint,
                                         const std::string &refused, const std::atomic<bool> *interrupt = nullptr);
 
+/*! An input file of a sweep: its role (config, sweep, robot), its name relative to the package
+    root (the repository, or the installed share folder; a file outside it: its file name) and the
+    SHA-256 of its content. */
+struct vpSweepInput {
+  std::string role, name, sha256;
+};
+
+/*! What a sweep's rows are computed from: the tool's version, the content of every input file
+    (the configuration, the sweep file, the robot data file of the configuration and of any axis
+    setting robot.model_file) and the --set values. Its fingerprint identifies the sweep: a resume,
+    a shard and a merge only combine rows of one fingerprint. */
+struct vpSweepProvenance {
+  std::string tool;                                        //!< "vpprox_sweep <version>"
+  std::vector<vpSweepInput> inputs;
+  std::vector<std::pair<std::string, std::string>> sets;  //!< the --set values, in order
+  std::string fingerprint;                                 //!< SHA-256 of all the above, 64 hex digits
+  /*! One line of words "fingerprint=<hex> tool=<version> config=<hash> sweep=<hash> robot=<hash>
+      sets=<hash>" (hashes: their first 16 hex digits), to name what changed between two. */
+  std::string parts() const;
+  /*! provenance.txt: the fingerprint, each input (role, name, SHA-256), the --set values, and the
+      SHA-256 and row count of the points.csv \p points. */
+  std::string text(const std::string &points) const;
+};
+
+/*! The provenance of the sweep \p spec of \p cfg (the files are read again: their content now). */
+vpSweepProvenance vpSweepProvenanceOf(const vpSweepSpec &spec, const vpCaseConfig &cfg);
+/*! \p path as the summaries name it: relative to the package root when it is inside it, else its
+    file name (never an absolute path). */
+std::string vpSweepInputName(const std::string &path);
+
 struct vpSweepOptions {
   std::string outDir;                      //!< created if needed
   int jobs{1};                             //!< threads
   bool quiet{false};                       //!< no progress line on stderr
-  std::string fingerprintText;             //!< what identifies the command (sweep + config + overrides)
+  vpSweepProvenance provenance;            //!< what identifies the command (vpSweepProvenanceOf)
   const std::atomic<bool> *interrupt{nullptr};  //!< set by a signal handler: stop, keep the journal
 };
 
-/*! The fingerprint of a sweep command: FNV-1a 64 of the sweep file's text, the configuration's
-    text and its overrides (in order), as 16 hex digits. */
+/*! The fingerprint of a sweep command: vpSweepProvenanceOf(spec, cfg).fingerprint. */
 std::string vpSweepFingerprint(const vpSweepSpec &spec, const vpCaseConfig &cfg);
 
 /*! Runs every point-run of \p plan not yet in <outDir>/points.journal.csv on opt.jobs threads,
@@ -199,8 +229,10 @@ public:
   /*! The same from the line alone (its run is parsed from it); false when it is not a line of
       this sweep. */
   bool recordLine(const std::string &line);
-  /*! Every point-run is done: writes points.csv (the range, in order) and, with \p withSummary,
-      summary.md, each whole or not at all, then removes the journal. */
+  /*! Every point-run is done: writes points.csv (the range, in order) and, with \p withSummary
+      (the whole sweep), summary.md and provenance.txt, each whole or not at all, then removes the
+      journal. A shard (\p withSummary false) writes its points.csv with the column check (each
+      row's checksum) for vpSweepMergeShards. */
   void finish(bool withSummary);
   /*! Stops without finishing: the journal is kept (rerun to resume). */
   void keep();
@@ -218,16 +250,18 @@ bool vpSweepRunPool(const vpSweepPlan &plan, int jobs, const std::function<std::
                     const std::function<void(std::size_t, const std::string &)> &done,
                     const std::atomic<bool> *interrupt = nullptr);
 
-/*! The point-runs [begin, end) of shard \p k of \p n (1 <= k <= n) of a sweep of \p runs point-runs:
-    fixed contiguous slices, so that the shards' points.csv files concatenate into the sweep's. */
-std::pair<std::size_t, std::size_t> vpSweepShardRange(std::size_t runs, int k, int n);
+/*! The point-runs [begin, end) of shard \p k of \p n (1 <= k <= n <= 100000) of a sweep of \p runs
+    point-runs: fixed contiguous slices, so that the shards' rows concatenate into the sweep's. */
+std::pair<std::size_t, std::size_t> vpSweepShardRange(std::size_t runs, std::size_t k, std::size_t n);
 
-/*! Writes <outDir>/points.csv and <outDir>/summary.md from the points.csv files of the \p n shards
-    of \p plan, given as (name for messages, text) for k = 1..n in order: the same bytes as one
-    run of the whole sweep. \throw vpConfigError when a shard is not its slice of this sweep
-    (header, rows, count), vpWriteError. */
+/*! Writes <outDir>/points.csv, summary.md and provenance.txt (creating outDir) from the
+    points.csv files of the \p n shards of \p plan, given as (name for messages, text) for
+    k = 1..n in order: the same bytes as one run of the whole sweep. A shard's points.csv has one
+    more column, check: each row's checksum (of its bytes and of the fingerprint of \p prov).
+    \throw vpConfigError when a shard is not its slice of this sweep (header, a row edited,
+    corrupted, moved, duplicated or missing: the file and the line), vpWriteError. */
 void vpSweepMergeShards(const vpSweepPlan &plan, const std::vector<std::pair<std::string, std::string>> &shards,
-                        const std::string &outDir);
+                        const std::string &outDir, const vpSweepProvenance &prov);
 
 /*! The text of summary.md for the rows of a finished sweep (in point-run order). */
 std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow> &rows, std::size_t maxListed = 50);
