@@ -18,8 +18,10 @@
 //   (their CSV committed), runs not yet started are skipped, the summary is written.
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -184,8 +186,17 @@ int main(int argc, char **argv)
   app.add_option("--output,-o", output, "output folder (default: the config's output.dir)");
   app.add_option("--set", sets, "override a configuration key: --set control.lambda=0.5 (repeatable)");
   app.add_flag("--render", render, "write PNG snapshots of the initial and final scene in <output>/figures");
-  app.add_option("--video", videoFps, "also write an AVI video per run at this frame rate (fps)")
-      ->check(CLI::Range(1.0, 100.0));
+  // CLI::Range lets a NaN through (every comparison with it is false): finite and in range, checked here.
+  app.add_option("--video", videoFps, "also write an AVI video per run at this frame rate (fps), a finite number in [1, 100]")
+      ->check(CLI::Validator(
+          [](std::string &v) {
+            char *end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x) || x < 1.0 || x > 100.0)
+              return "value '" + v + "': allowed: a finite number of frames per second in [1, 100]";
+            return std::string();
+          },
+          "FPS in [1, 100]"));
   app.add_option("--jobs,-j", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_flag("--quiet,-q", quiet, "no progress lines");
   std::string printSchema;
@@ -224,6 +235,11 @@ int main(int argc, char **argv)
     applyOverrides(cfg, sets);  // all applied, then validated once: their order does not matter
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_case: configuration error: " << ex.what() << "\n";
+    return kExitBadInput;
+  }
+  if (app.count("--output") && output.empty()) {
+    std::cerr << "vpprox_case: -o '': allowed: a folder name (created if needed; without -o: the configuration's "
+                 "output.dir)\n";
     return kExitBadInput;
   }
   if (output.empty()) output = cfg.output_dir;

@@ -264,3 +264,36 @@ TEST(CaseApp, JobsDoNotChangeTheResults)
   }
   EXPECT_EQ(files, 5) << "4 runs + summary";
 }
+
+// Values of the command line that did nothing or something else than asked: refused (exit 2),
+// nothing written.
+TEST(CaseApp, BadCommandLineValuesAreRefused)
+{
+  const TempDir dir("bad-cli");
+  const fs::path out = dir / "out";
+  for (const std::string video : {"nan", "inf", "-inf", "0", "1e9", "''"}) {
+    const AppRun r = runApp("--case 1 --array minimal --law new --video " + video + " -q -o '" + out.string() + "'", dir);
+    EXPECT_EQ(r.code, 2) << video << ": " << r.err;
+    EXPECT_NE(r.err.find("--video"), std::string::npos) << r.err;
+  }
+  const AppRun r = runApp("--case 1 --array minimal --law new -q -o ''", dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o ''"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir / "results")) << "-o '' meant ./results";
+}
+
+// One meaning per number: summary.csv's time_to_converge_s only for a converged run. Case 4,
+// minimal array, classical law (the paper's configuration): the error ends below the threshold
+// but not for the whole hold time (not-converged; main wrote 9.51 there).
+TEST(CaseApp, TimeToConvergeOnlyForConvergedRuns)
+{
+  const TempDir dir("ttc");
+  const fs::path out = dir / "out";
+  const AppRun r = runApp("--case 4 --array minimal --law classical -q -o '" + out.string() + "'", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table sum = readTable(out / "summary.csv");
+  ASSERT_EQ(sum.rows.size(), 1u);
+  EXPECT_EQ(sum.get(0, "status"), "not-converged");
+  EXPECT_EQ(sum.get(0, "time_to_converge_s"), "");
+}
