@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Mutation testing of the case-study runner, the simulated sensors, the kinematic plant, the CSV
-# writer and the renderer (issue 14 item 6). Not in CI: it rebuilds and reruns test binaries once
+# writer, the renderer and the sweeps' provenance, integrity and sweep-file checks. Not in CI: it rebuilds and reruns test binaries once
 # per mutant (~1-3 min each on 2 cores).
 #
 #   scripts/mutants.sh                 # every mutant
@@ -89,6 +89,31 @@ mutant render-shift          src/sim/vpSceneRenderer.cpp "test_renderer" 's/retu
 # velocity through the generalized inverse (not minimum-norm).
 mutant classical-uses-lminus src/proximity/vpServoProximity.cpp "test_proximity_servo" 's/m_usedPlus = m_law == CLASSICAL_PSEUDO_INVERSE;/m_usedPlus = false;/'
 # The configuration loader (test_casestudy_config): an override applied even when refused.
+# Sweeps you can trust (test_sweep, which rebuilds vpprox_sweep; test_input_schema for the shared
+# YAML reader). The survivors of the last mutation run first, then the checks they motivated.
+SWF=src/casestudy/vpSweepFile.cpp
+SWR=src/casestudy/vpSweepRows.cpp
+SW=src/casestudy/vpSweep.cpp
+SWA=apps/vpprox_sweep.cpp
+mutant sweep-key-linked-to-itself $SWF "test_sweep" 's/std::string owner = std::count(keys\.begin(), keys\.end(), keys\[k\]) > 1 ? w\.path : "";/std::string owner;/'
+mutant sweep-torn-line-kept       $SW  "test_sweep" 's/if (I\.exists \&\& (fresh || js\.complete < js\.size)) {/if (I.exists \&\& fresh) {/'
+mutant sweep-merge-order-unchecked $SWR "test_sweep" 's/^    if (run != expect)$/    if (false)/'
+mutant sweep-predicted-either-pose $SW "test_sweep" 's/((\*pi > 0 \&\& \*pd > 0) ? 0 : 1)/((*pi > 0 || *pd > 0) ? 0 : 1)/'
+mutant sweep-shard-merged-twice   $SWA "test_sweep" 's/if (!seen\[info\.k - 1\]\.empty())/if (false)/'
+mutant sweep-checksum-unchecked   $SWR "test_sweep" 's/if (rowCheck(fingerprint, row) != check)/if (false)/'
+mutant sweep-duplicate-run-kept   $SWR "test_sweep" 's/if (lineOf\[run\])/if (false)/'
+mutant sweep-robot-not-hashed     $SW  "test_sweep" 's/hash = sha256Hex(readTextFile(vpPackagePath(f)));/hash = sha256Hex(f);/'
+mutant sweep-fingerprint-no-sets  $SW  "test_sweep" 's/for (const auto \&kv : p\.sets) all += /for (const auto \&kv : std::vector<std::pair<std::string, std::string>>{}) all += /'
+mutant sweep-ends-only-checked    $SWF "test_sweep" 's/check(axis\.values\[i\], ar\.quoted\[i\], ar\.nodes\[i\], indexPath(ar\.path + "\.values", i));/if (i == 0 || i + 1 == axis.values.size()) check(axis.values[i], ar.quoted[i], ar.nodes[i], indexPath(ar.path + ".values", i));/'
+mutant sweep-quoted-as-number     $SWF "test_sweep" 's/check(axis\.values\[i\], ar\.quoted\[i\],/check(axis.values[i], false,/'
+mutant sweep-set-on-axis-ok       $SWF "test_sweep" 's/      if (kv\.first == k)$/      if (false)/'
+# (The sweep's own "time to converge only if converged" is equivalent once the loop's holds.)
+mutant ttc-not-converged          $LOOP "test_casestudy_app" 's/if (res\.status == vpRunStatus::Converged \&\& res\.steps > 0 \&\& I\.lastAbove < res\.tEnd)/if (res.steps > 0 \&\& I.lastAbove < res.tEnd)/'
+mutant sweep-shard-n-unbounded    $SWR "test_sweep" 's/if (!ok || k < 1 || k > n || n > kMaxShards)/if (!ok || k < 1 || k > n)/'
+mutant sweep-shard-csv-any-file   $SWA "test_sweep" 's/if (!fs::is_regular_file(st))$/if (false)/'
+mutant yaml-second-document-ok    src/common/vpYamlSchema.h "test_input_schema test_sweep" 's/^  if (second > 0)$/  if (false)/'
+mutant yaml-str-tag-a-number      src/common/vpYamlSchema.h "test_input_schema test_sweep" 's/(n\.Tag() == "!" || n\.Tag() == "tag:yaml\.org,2002:str")/n.Tag() == "!"/'
+mutant yaml-fifo-waited-on        src/common/vpYamlSchema.h "test_input_schema test_sweep" 's/if (S_ISFIFO(st\.st_mode) || S_ISSOCK(st\.st_mode))/if (false)/'
 
 # ---- the copy and its baseline --------------------------------------------------------------
 echo "mutants: copying $root to $src"

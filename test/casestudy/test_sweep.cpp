@@ -315,6 +315,25 @@ TEST(Sweep, ShippedSweepsAreValid)
   EXPECT_GE(n, 4u) << "theta, extrinsics_vs_theta, scale, initial_pose";
 }
 
+TEST(Sweep, ShippedSummariesNameNoAbsolutePath)
+{
+  // docs/sweeps/*.md are summaries as vpprox_sweep writes them: inputs by their path relative to
+  // the repository, never a path of the machine that made them.
+  std::size_t n = 0;
+  for (const auto &e : fs::directory_iterator(fs::path(VPPROX_SOURCE_DIR) / "docs" / "sweeps")) {
+    if (e.path().extension() != ".md") continue;
+    ++n;
+    const std::string text = readBytes(e.path());
+    for (const std::string &bad : {std::string(" /"), std::string("`/"), std::string("(/")})
+      for (std::size_t at = text.find(bad); at != std::string::npos; at = text.find(bad, at + 1)) {
+        const char next = at + bad.size() < text.size() ? text[at + bad.size()] : ' ';
+        EXPECT_FALSE(std::isalnum(static_cast<unsigned char>(next)) || next == '.')
+            << e.path().filename() << ": an absolute path at byte " << at << ": " << text.substr(at, 40);
+      }
+  }
+  EXPECT_GE(n, 4u);
+}
+
 TEST(Sweep, PlotScriptRefusesMissingOrEmptyFolders)
 {
   const TempDir dir("plot");
@@ -916,6 +935,47 @@ TEST(Sweep, TimeToConvergeOnlyForConvergedRuns)
   }
   EXPECT_GE(notConverged, 1u);
   EXPECT_GE(converged, 1u);
+}
+
+TEST(Sweep, SummaryPredictionTableIsRecomputedFromPoints)
+{
+  // Theta -56: the redundant array's classical law has a negative criterion at the initial pose
+  // and a positive one at the desired pose, so "predicted stable" (> 0 at both) differs from
+  // "> 0 at either". Each table of summary.md is recomputed here from points.csv.
+  const TempDir dir("summary-table");
+  const fs::path file = dir / "t.yaml", out = dir / "out";
+  writeText(file, "sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: cases[id=4].normal_error_deg\n"
+                  "      values: [-56, -30, 0, 30]\n");
+  ASSERT_EQ(sweep(file, out, "--set control.duration_s=4", dir).code, 0);
+  const Table t = readTable(out / "points.csv");
+  const std::string summary = readBytes(out / "summary.md");
+  std::size_t mixed = 0;
+  for (const char *array : {"minimal", "redundant"})
+    for (const char *law : {"classical", "new"}) {
+      std::size_t table[3][2] = {};
+      for (std::size_t i = 0; i < t.rows.size(); ++i) {
+        if (t.get(i, "array") != array || t.get(i, "law") != law) continue;
+        const std::string st = t.get(i, "status");
+        if (st == "refused" || st == "error") continue;
+        const std::string a = t.get(i, "predicted_criterion_initial"), b = t.get(i, "predicted_criterion_desired");
+        const int pred = a.empty() || b.empty() ? 2 : (std::stod(a) > 0 && std::stod(b) > 0 ? 0 : 1);
+        if (!a.empty() && !b.empty() && (std::stod(a) > 0) != (std::stod(b) > 0)) ++mixed;
+        ++table[pred][st == "converged" ? 0 : 1];
+      }
+      const std::string head = std::string("### ") + array + ", " + law + "\n";
+      const std::size_t at = summary.find(head);
+      ASSERT_NE(at, std::string::npos) << head;
+      const std::string section = summary.substr(at, summary.find("\n###", at + 1) - at);
+      auto row = [](const char *name, std::size_t c, std::size_t n) {
+        return std::string("| ") + name + " | " + std::to_string(c) + " | " + std::to_string(n) + " |\n";
+      };
+      EXPECT_NE(section.find(row("predicted stable", table[0][0], table[0][1])), std::string::npos) << section;
+      EXPECT_NE(section.find(row("predicted unstable", table[1][0], table[1][1])), std::string::npos) << section;
+      if (table[2][0] + table[2][1] > 0) {
+        EXPECT_NE(section.find(row("no prediction", table[2][0], table[2][1])), std::string::npos) << section;
+      }
+    }
+  EXPECT_GE(mixed, 1u) << "a point-run predicted stable at one pose only";
 }
 
 // ------------------------------------------------------------------------------------------
