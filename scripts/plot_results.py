@@ -48,6 +48,11 @@ def warn(msg):
     print(f"plot_results: warning: {msg}", file=sys.stderr)
 
 
+def fail(msg):
+    print(f"plot_results: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
 # --------------------------------------------------------------------------------------------------
 # Arguments
 # --------------------------------------------------------------------------------------------------
@@ -56,7 +61,9 @@ def parse_args(argv):
         prog="plot_results.py",
         description="Figures in the paper's Fig. 4-7 layout (and per run, and the stability map) from the "
                     "case-study CSV files of a results folder; written into <results>/figures/.",
-        epilog="Exit status: 0 written; 2 bad arguments or no readable case CSV (nothing created).")
+        epilog="Exit status: 0 written; 2 bad arguments, no readable case CSV (nothing created), a ragged or "
+               "non-finite row (the file and line named), a figures path that is a link or not a folder, or a "
+               "figure that could not be written (each figure appears whole or not at all).")
     p.add_argument("results", nargs="?", default="results",
                    help="results folder holding case<K>-<array>-<law>.csv (and summary.csv, stability_map.csv), "
                         "as written by vpprox_case -o (default: results)")
@@ -102,9 +109,19 @@ def read_run(path):
     import numpy as np
     try:
         with open(path, newline="") as f:
-            reader = csv.reader(f)
-            header = next(reader, None)
-            rows = [r for r in reader if len(r) == len(header or [])]
+            text = f.read()
+        reader = csv.reader(text.splitlines())
+        header = next(reader, None)
+        rows = []
+        lines = text.splitlines()
+        for i, r in enumerate(reader, start=2):
+            if len(r) != len(header or []):
+                if i == len(lines) and not text.endswith("\n"):
+                    warn(f"{path}:{i}: last line cut short (no line end); dropped")
+                    continue
+                fail(f"{path}:{i}: {len(r)} fields, the header has {len(header or [])}; allowed: complete rows "
+                     "(README CSV contract)")
+            rows.append(r)
     except (OSError, UnicodeDecodeError, csv.Error) as ex:
         warn(f"{path}: unreadable ({ex}); skipped")
         return None
@@ -120,11 +137,15 @@ def read_run(path):
     cols = {}
     for j, name in enumerate(header):
         vals = []
-        for r in rows:
+        for i, r in enumerate(rows, start=2):
             try:
-                vals.append(float(r[j]))
+                x = float(r[j])
             except ValueError:
-                vals.append(math.nan)
+                x = math.nan
+            if not math.isfinite(x):
+                fail(f"{path}:{i}: column {name}: '{r[j]}' is not a finite number; allowed: the finite numbers "
+                     "vpprox_case writes")
+            vals.append(x)
         cols[name] = np.asarray(vals)
     cols["_n_sensors"] = sum(1 for h in header if re.fullmatch(r"delta_true_\d+", h))
     return cols
@@ -277,6 +298,8 @@ def read_config_cases(path):
 # Titles
 # --------------------------------------------------------------------------------------------------
 def roman(n):
+    if not 1 <= n <= 3999:  # beyond the numerals (and no loop over a huge number): the digits
+        return str(n)
     out = ""
     for v, s in ((1000, "M"), (900, "CM"), (500, "D"), (400, "CD"), (100, "C"), (90, "XC"), (50, "L"), (40, "XL"),
                  (10, "X"), (9, "IX"), (5, "V"), (4, "IV"), (1, "I")):
@@ -501,10 +524,32 @@ def mark_end(ax, d, t_max):
         ax.axvline(te, color="#CC0000", lw=0.8, ls=":", zorder=4)
 
 
+def save_atomic(fig, path, **kw):
+    """fig written to a temporary in the same folder, then renamed onto path: whole or not at all. A
+    symbolic link or a folder at path is refused, never followed (exit 2)."""
+    if os.path.islink(path) or (os.path.exists(path) and not os.path.isfile(path)):
+        fail(f"{path}: a symbolic link or not a regular file; allowed: a regular file or nothing (never followed)")
+    d, base = os.path.split(path)
+    tmp = os.path.join(d, f".{base}.tmp.{os.getpid()}")
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0), 0o666)
+        with os.fdopen(fd, "wb") as f:
+            fig.savefig(f, **kw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as e:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        fail(f"{path}: cannot write: {e.strerror or e}")
+
+
 def save(fig, figdir, stem, args, written):
     for fmt in args.formats:
         out = os.path.join(figdir, f"{stem}.{fmt}")
-        fig.savefig(out, dpi=args.dpi, format=fmt)
+        save_atomic(fig, out, dpi=args.dpi, format=fmt)
         written.append(out)
         if not args.quiet:
             print(f"plot_results: {out}")
@@ -728,7 +773,14 @@ def main(argv=None):
     if not cases_cfg and args.config is None:
         warn(f"no configuration at {cfg_path}: titles from the CSV only")
     figdir = os.path.join(args.results, "figures")
-    os.makedirs(figdir, exist_ok=True)
+    if os.path.islink(figdir):
+        fail(f"{figdir}: a symbolic link; allowed: a folder (or nothing: it is created); output never follows a link")
+    if os.path.exists(figdir) and not os.path.isdir(figdir):
+        fail(f"{figdir}: exists and is not a folder; allowed: a folder (or nothing: it is created)")
+    try:
+        os.makedirs(figdir, exist_ok=True)
+    except OSError as e:
+        fail(f"{figdir}: cannot create the folder: {e.strerror or e}")
     written = []
     for case, runs in data.items():
         cfg_case = cases_cfg.get(case)
@@ -742,5 +794,16 @@ def main(argv=None):
     return 0
 
 
+def guarded_main(argv=None):
+    try:
+        return main(argv)
+    except KeyboardInterrupt:
+        print("plot_results: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # never a traceback: a message and exit 2
+        print(f"plot_results: error: {type(e).__name__}: {e}", file=sys.stderr)
+        return 2
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(guarded_main())

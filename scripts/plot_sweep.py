@@ -54,7 +54,9 @@ def parse_args(argv):
         description="Heat maps (2+ axes) or curves (1 axis) of the outcome and time to converge of a vpprox_sweep "
                     "result folder, one panel per array and law, with the zero line of the predicted criterion "
                     "(eq. 18). Written into <dir>/figures/.",
-        epilog="Exit status: 0 written; 2 bad arguments or a folder without a readable, non-empty points.csv.")
+        epilog="Exit status: 0 written; 2 bad arguments, a folder without a readable, non-empty points.csv, a "
+               "ragged or non-finite row (the file and line named), a figures path that is a link or not a folder, "
+               "or a figure that could not be written (each figure appears whole or not at all).")
     p.add_argument("dirs", nargs="+", help="result folders of vpprox_sweep -o (holding points.csv)")
     p.add_argument("--format", default="png,pdf", help="comma-separated among png, pdf, svg (default png,pdf)")
     p.add_argument("--dpi", type=int, default=200, help="resolution of raster formats (default 200)")
@@ -103,10 +105,21 @@ def read_points(folder):
     if not axes:
         fail(f"{path}: no axis column")
     out = []
+    measured = ("time_to_converge_s", "final_error_true_m", "min_criterion", "min_lambda_min",
+                "predicted_criterion_initial", "predicted_criterion_desired", "t_end_s")
     for i, r in enumerate(rows, start=2):
         if len(r) != len(header):
             fail(f"{path}:{i}: {len(r)} fields, the header has {len(header)}")
-        out.append(dict(zip(header, r)))
+        row = dict(zip(header, r))
+        for a in axes:  # a number (finite, as the sweep files allow: |x| <= 1e12) or a name
+            x = number(row[a])
+            if row[a].strip().lower().lstrip("+-.") in ("nan", "inf", "infinity") or \
+                    (not math.isnan(x) and not (math.isfinite(x) and abs(x) <= 1e12)):
+                fail(f"{path}:{i}: axis {a}: value '{row[a]}' is not a finite number in [-1e12, 1e12]")
+        for c in measured:
+            if row[c] != "" and not math.isfinite(number(row[c])):
+                fail(f"{path}:{i}: {c}: '{row[c]}' is not a finite number (empty where nothing was measured)")
+        out.append(row)
     return axes, out
 
 
@@ -146,12 +159,48 @@ def predicted_min(r):
     return math.nan if math.isnan(a) or math.isnan(b) else min(a, b)
 
 
+def figures_folder(folder):
+    """<folder>/figures, created if needed; a symbolic link or a file there is refused (exit 2)."""
+    figdir = os.path.join(folder, "figures")
+    if os.path.islink(figdir):
+        fail(f"{figdir}: a symbolic link; allowed: a folder (or nothing: it is created); output never follows a link")
+    if os.path.exists(figdir) and not os.path.isdir(figdir):
+        fail(f"{figdir}: exists and is not a folder; allowed: a folder (or nothing: it is created)")
+    try:
+        os.makedirs(figdir, exist_ok=True)
+    except OSError as e:
+        fail(f"{figdir}: cannot create the folder: {e.strerror or e}")
+    return figdir
+
+
+def save_atomic(fig, path, **kw):
+    """fig written to a temporary in the same folder, then renamed onto path: whole or not at all. A
+    symbolic link or a folder at path is refused, never followed (exit 2)."""
+    if os.path.islink(path) or (os.path.exists(path) and not os.path.isfile(path)):
+        fail(f"{path}: a symbolic link or not a regular file; allowed: a regular file or nothing (never followed)")
+    d, base = os.path.split(path)
+    tmp = os.path.join(d, f".{base}.tmp.{os.getpid()}")
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0), 0o666)
+        with os.fdopen(fd, "wb") as f:
+            fig.savefig(f, format=os.path.splitext(path)[1][1:], **kw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as e:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        fail(f"{path}: cannot write: {e.strerror or e}")
+
+
 def save(fig, folder, name, args):
-    os.makedirs(os.path.join(folder, "figures"), exist_ok=True)
+    figdir = figures_folder(folder)
     written = []
     for fmt in args.formats:
-        path = os.path.join(folder, "figures", f"{name}.{fmt}")
-        fig.savefig(path, dpi=args.dpi, bbox_inches="tight")
+        path = os.path.join(figdir, f"{name}.{fmt}")
+        save_atomic(fig, path, dpi=args.dpi, bbox_inches="tight")
         written.append(path)
     return written
 
@@ -323,6 +372,17 @@ def plot_folder(folder, args, plt, mpatches, mcolors, tri):
 
 
 def main(argv):
+    try:
+        return run(argv)
+    except KeyboardInterrupt:
+        print("plot_sweep: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # never a traceback: a message and exit 2
+        print(f"plot_sweep: error: {type(e).__name__}: {e}", file=sys.stderr)
+        return 2
+
+
+def run(argv):
     args = parse_args(argv)
     for d in args.dirs:  # every folder checked before anything is drawn
         read_points(d)

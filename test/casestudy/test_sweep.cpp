@@ -353,6 +353,48 @@ TEST(Sweep, PlotScriptRefusesMissingOrEmptyFolders)
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("points.csv: empty"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "empty" / "figures"));
+
+  // Non-finite axes or values, ragged rows: refused with the file and the line; a file or a link
+  // named figures: refused; never a traceback.
+  const std::string header = "point,array,law,initial.rx_deg,status,time_to_converge_s,final_error_true_m,min_criterion,"
+                             "min_lambda_min,predicted_criterion_initial,predicted_criterion_desired,t_end_s,message\n";
+  auto rowOf = [](const std::string &p, const std::string &x, const std::string &ttc) {
+    return p + ",minimal,new," + x + ",converged," + ttc + ",0.001,0.5,0.5,0.5,0.5,10,ok\n";
+  };
+  struct Bad {
+    const char *name;
+    std::string text, expected;
+  };
+  const std::vector<Bad> bad{
+      {"nan-axis", header + rowOf("0", "1", "1") + rowOf("1", "nan", "1"), "points.csv:3: axis initial.rx_deg: value 'nan'"},
+      {"huge-axis", header + rowOf("0", "1", "1") + rowOf("1", "1e308", "1"), "points.csv:3: axis initial.rx_deg"},
+      {"inf-value", header + rowOf("0", "1", "inf") + rowOf("1", "2", "1"), "points.csv:2: time_to_converge_s: 'inf'"},
+      {"ragged", header + rowOf("0", "1", "1") + "1,minimal,new,2\n", "points.csv:3: 4 fields"},
+  };
+  for (const Bad &b : bad) {
+    SCOPED_TRACE(b.name);
+    fs::create_directories(dir / b.name);
+    writeText(dir / b.name / "points.csv", b.text);
+    r = run("/usr/bin/python3", q(script) + " " + q(dir / b.name), dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(b.expected), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("Traceback"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / b.name / "figures"));
+  }
+  fs::create_directories(dir / "figures-file");
+  writeText(dir / "figures-file" / "points.csv", header + rowOf("0", "1", "1") + rowOf("1", "2", "1"));
+  writeText(dir / "figures-file" / "figures", "a file\n");
+  r = run("/usr/bin/python3", q(script) + " --format png " + q(dir / "figures-file"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("figures: exists and is not a folder"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("Traceback"), std::string::npos) << r.err;
+  fs::remove(dir / "figures-file" / "figures");
+  fs::create_directories(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", dir / "figures-file" / "figures");
+  r = run("/usr/bin/python3", q(script) + " --format png " + q(dir / "figures-file"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("figures: a symbolic link"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir / "elsewhere"));
 }
 
 // ------------------------------------------------------------------------------------------

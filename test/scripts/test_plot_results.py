@@ -228,5 +228,71 @@ class PlotResultsTest(unittest.TestCase):
         self.assertIn("jpg", p.stderr)
 
 
+    # A small folder of one run (no per-run figures: fast), for the refusals below.
+    def one_run(self, name):
+        folder = os.path.join(self.tmp, name)
+        os.makedirs(folder)
+        write_run(os.path.join(folder, "case1-minimal-new.csv"), 1, 3, "new", True, random.Random(1))
+        return folder
+
+    def assertRefused(self, p, *texts):
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertNotIn("Traceback", p.stderr)
+        for t in texts:
+            self.assertIn(t, p.stderr)
+
+    def test_figures_is_a_file(self):
+        folder = self.one_run("figures-file")
+        with open(os.path.join(folder, "figures"), "w") as f:
+            f.write("not a folder\n")
+        self.assertRefused(run(folder, "--no-per-run", "-q"), "figures: exists and is not a folder")
+
+    def test_figure_name_is_a_link(self):
+        folder = self.one_run("figure-link")
+        os.makedirs(os.path.join(folder, "figures"))
+        target = os.path.join(self.tmp, "elsewhere.png")
+        os.symlink(target, os.path.join(folder, "figures", "case1.png"))
+        self.assertRefused(run(folder, "--no-per-run", "-q"), "case1.png: a symbolic link")
+        self.assertFalse(os.path.exists(target), "written through the link")
+        self.assertEqual([n for n in os.listdir(os.path.join(folder, "figures")) if ".tmp." in n], [])
+
+    def test_figures_folder_is_a_link(self):
+        folder = self.one_run("figures-link")
+        os.makedirs(os.path.join(self.tmp, "other-figures"))
+        os.symlink(os.path.join(self.tmp, "other-figures"), os.path.join(folder, "figures"))
+        self.assertRefused(run(folder, "--no-per-run", "-q"), "figures: a symbolic link")
+        self.assertEqual(os.listdir(os.path.join(self.tmp, "other-figures")), [])
+
+    def test_ragged_row_is_refused_with_its_line(self):
+        folder = self.one_run("ragged")
+        path = os.path.join(folder, "case1-minimal-new.csv")
+        with open(path) as f:
+            lines = f.read().splitlines()
+        lines[5] = ",".join(lines[5].split(",")[:-2])
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        self.assertRefused(run(folder, "--no-per-run", "-q"), "case1-minimal-new.csv:6:", "fields")
+
+    def test_non_finite_value_is_refused_with_its_line(self):
+        folder = self.one_run("non-finite")
+        path = os.path.join(folder, "case1-minimal-new.csv")
+        with open(path) as f:
+            lines = f.read().splitlines()
+        fields = lines[3].split(",")
+        fields[1] = "nan"
+        lines[3] = ",".join(fields)
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        self.assertRefused(run(folder, "--no-per-run", "-q"), "case1-minimal-new.csv:4:", "not a finite number")
+
+    def test_huge_case_number_does_not_hang(self):
+        folder = os.path.join(self.tmp, "huge-case")
+        os.makedirs(folder)
+        write_run(os.path.join(folder, "case99999999999999999999-minimal-new.csv"), 1, 3, "new", True, random.Random(1))
+        p = subprocess.run([PYTHON, SCRIPT, folder, "--no-per-run", "-q"], capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(os.path.exists(os.path.join(folder, "figures", "case99999999999999999999.png")))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
