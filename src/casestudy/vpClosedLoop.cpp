@@ -163,13 +163,12 @@ vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : m(s
   if (!spec.videoPath.empty()) {
     I.video = std::make_unique<vpSceneVideoWriter>(I.renderer);
     if (!I.video->open(spec.videoPath, spec.videoFps, cv::Size(960, 720)))
-      throw std::runtime_error("cannot write video: " + I.video->lastError());
+      throw vpWriteError(I.video->lastError());
   }
   if (!spec.snapshotPrefix.empty()) {
     sensors.output(I.plant->time());
     I.snapshot();
-    if (!I.renderer.writePng(I.snap, spec.snapshotPrefix + "-initial.png"))
-      throw std::runtime_error("cannot write snapshot: " + I.renderer.lastError());
+    if (!I.renderer.writePng(I.snap, spec.snapshotPrefix + "-initial.png")) throw vpWriteError(I.renderer.lastError());
   }
 
   I.physicsPerControl = static_cast<int>(std::lround(cfg.control.period_s / cfg.robot.physics_dt_s));
@@ -401,8 +400,9 @@ vpRunResult vpClosedLoop::finish()
     I.plant->sensors().output(I.plant->time());
     I.snapshot();
     if (!I.renderer.writePng(I.snap, I.spec.snapshotPrefix + "-final.png"))
-      throw std::runtime_error("cannot write snapshot: " + I.renderer.lastError());
+      throw vpWriteError(I.renderer.lastError());
   }
   I.log.close();
+  if (I.video && !I.video->finish()) throw vpWriteError(I.video->lastError());  // whole, or not at all
   return res;
 }

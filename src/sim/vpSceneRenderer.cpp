@@ -3,14 +3,22 @@
 #include <visp_proximity/sim/vpSceneRenderer.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <vector>
 
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <visp_proximity/vpProximityException.h>
 
@@ -610,18 +618,78 @@ cv::Mat vpSceneRenderer::render(const vpSceneSnapshot &s) const
   return img;
 }
 
+namespace
+{
+// A temporary beside \p path: ".<name>.tmp.<pid>.<n><ext>" (the extension kept for OpenCV).
+std::string tempBeside(const std::string &path, const std::string &ext)
+{
+  static std::atomic<unsigned> counter{0};
+  const std::size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  return dir + "." + name + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++) + ext;
+}
+
+// Why \p path may not receive a result (a link or a non-file there), empty when it may.
+std::string refusedTarget(const std::string &path)
+{
+  struct stat st{};
+  if (::lstat(path.c_str(), &st) != 0) return "";
+  if (S_ISLNK(st.st_mode)) return "'" + path + "' is a symbolic link (output never follows a link)";
+  if (!S_ISREG(st.st_mode)) return "'" + path + "' exists and is not a regular file";
+  return "";
+}
+
+// fsync and close \p fd; the errno of the first failure, 0 when both succeeded.
+int syncClose(int fd)
+{
+  int err = 0;
+  if (::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  return err;
+}
+}  // namespace
+
 bool vpSceneRenderer::writePng(const vpSceneSnapshot &snapshot, const std::string &path) const
 {
+  // Encoded in memory, written to a temporary in the same folder, synced, renamed: the PNG
+  // appears whole or not at all, and a link at its name is refused, never followed.
   m_lastError.clear();
+  std::vector<unsigned char> png;
   try {
     const cv::Mat img = render(snapshot);
-    if (!cv::imwrite(path, img)) {
-      m_lastError = "vpSceneRenderer::writePng: cv::imwrite failed for '" + path +
-                    "' (does the directory exist, does the name end in .png?)";
+    if (!cv::imencode(".png", img, png)) {
+      m_lastError = "vpSceneRenderer::writePng: cv::imencode failed for '" + path + "'";
       return false;
     }
   } catch (const cv::Exception &e) {
-    m_lastError = "vpSceneRenderer::writePng: OpenCV error writing '" + path + "': " + e.what();
+    m_lastError = "vpSceneRenderer::writePng: OpenCV error encoding '" + path + "': " + e.what();
+    return false;
+  }
+  const std::string refused = refusedTarget(path);
+  if (!refused.empty()) {
+    m_lastError = "cannot write '" + path + "': " + refused;
+    return false;
+  }
+  const std::string temp = tempBeside(path, "");
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    m_lastError = "cannot write '" + path + "' (temporary '" + temp + "'): " + std::strerror(errno);
+    return false;
+  }
+  std::size_t done = 0;
+  int err = 0;
+  while (done < png.size() && err == 0) {
+    const ssize_t n = ::write(fd, png.data() + done, png.size() - done);
+    if (n < 0 && errno != EINTR) err = errno;
+    else if (n > 0) done += static_cast<std::size_t>(n);
+  }
+  const int closeErr = syncClose(fd);
+  if (err == 0) err = closeErr;
+  if (err == 0 && ::rename(temp.c_str(), path.c_str()) != 0) err = errno;
+  if (err != 0) {
+    ::unlink(temp.c_str());
+    m_lastError = "cannot write '" + path + "': " + std::strerror(err);
     return false;
   }
   return true;
@@ -634,7 +702,7 @@ vpSceneVideoWriter::~vpSceneVideoWriter() { close(); }
 
 bool vpSceneVideoWriter::open(const std::string &path, double fps, const cv::Size &size)
 {
-  close();
+  abandon();
   m_lastError.clear();
   m_frames = 0;
   std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : std::string();
@@ -667,15 +735,24 @@ bool vpSceneVideoWriter::open(const std::string &path, double fps, const cv::Siz
   vp.width = size.width;
   vp.height = size.height;
   m_renderer.setViewpoint(vp);
+  const std::string refused = refusedTarget(path);
+  if (!refused.empty()) {
+    m_lastError = "vpSceneVideoWriter: cannot write " + desc.str() + ": " + refused;
+    return false;
+  }
+  m_path = path;
+  m_temp = tempBeside(path, ext);
   try {
-    m_writer.open(path, fourcc, fps, size, true);
+    m_writer.open(m_temp, fourcc, fps, size, true);
   } catch (const cv::Exception &e) {
     m_lastError = "vpSceneVideoWriter: OpenCV error opening " + desc.str() + ": " + e.what();
+    abandon();
     return false;
   }
   if (!m_writer.isOpened()) {
     m_lastError = "vpSceneVideoWriter: cv::VideoWriter could not open " + desc.str() +
                   "; check that the directory exists and that OpenCV was built with a video backend";
+    abandon();
     return false;
   }
   return true;
@@ -690,7 +767,40 @@ void vpSceneVideoWriter::add(const vpSceneSnapshot &snapshot)
   ++m_frames;
 }
 
-void vpSceneVideoWriter::close()
+bool vpSceneVideoWriter::finish()
+{
+  if (m_temp.empty()) return true;
+  if (m_writer.isOpened()) m_writer.release();
+  const std::string temp = m_temp, path = m_path;
+  m_temp.clear();
+  auto failed = [&](const std::string &why) {
+    ::unlink(temp.c_str());
+    m_lastError = "cannot write '" + path + "': " + why;
+    return false;
+  };
+  // Read back: a file cut short (a full disk: OpenCV does not report its failed writes) has fewer
+  // frames, or none that can be read.
+  {
+    cv::VideoCapture cap(temp);
+    const double n = cap.isOpened() ? cap.get(cv::CAP_PROP_FRAME_COUNT) : -1.0;
+    if (!cap.isOpened() || static_cast<int>(std::lround(n)) != m_frames)
+      return failed("the video '" + temp + "' reads back with " + (cap.isOpened() ? std::to_string(std::lround(n)) : std::string("no")) +
+                    " frames of " + std::to_string(m_frames) + " written (a write failed: is the disk full?)");
+  }
+  const int fd = ::open(temp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return failed(std::strerror(errno));
+  if (const int err = syncClose(fd)) return failed(std::strerror(err));
+  const std::string refused = refusedTarget(path);
+  if (!refused.empty()) return failed(refused);
+  if (::rename(temp.c_str(), path.c_str()) != 0) return failed(std::strerror(errno));
+  return true;
+}
+
+void vpSceneVideoWriter::abandon()
 {
   if (m_writer.isOpened()) m_writer.release();
+  if (!m_temp.empty()) ::unlink(m_temp.c_str());
+  m_temp.clear();
 }
+
+void vpSceneVideoWriter::close() { (void)finish(); }

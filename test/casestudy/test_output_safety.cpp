@@ -551,6 +551,36 @@ TEST(CaseAppOutput, SymlinkAtTheCsvNameIsNotFollowed)
   EXPECT_TRUE(fs::is_symlink(out / kCsv));
 }
 
+// PNG snapshots and videos, as every result: through a temporary and a rename.
+TEST(CaseAppOutput, SnapshotsAndVideoAppearWhole)
+{
+  const TempDir dir("png-avi");
+  const fs::path out = dir / "out";
+  const AppRun r = runCaseApp({"--case", "1", "--array", "minimal", "--law", "new", "--plant", "kinematic", "--render",
+                               "--video", "10", "--set", "control.duration_s=1", "-q", "-o", out.string()},
+                              dir, "run");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const fs::path &f : {out / "figures" / "case1-minimal-new-initial.png", out / "figures" / "case1-minimal-new-final.png",
+                           out / "videos" / "case1-minimal-new.avi"}) {
+    EXPECT_TRUE(fs::is_regular_file(f)) << f;
+    EXPECT_GT(fs::file_size(f), 1000u) << f;
+  }
+  EXPECT_FALSE(anyTemporary(out / "figures"));
+  EXPECT_FALSE(anyTemporary(out / "videos"));
+  // A video that does not fit (OpenCV does not report its failed writes: the file is read back):
+  // exit 3 naming it, nothing under its name.
+  const TmpfsMount mnt(dir / "mnt", "256k");
+  if (!mnt.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (" << mnt.why << ")";
+  const fs::path full = mnt.dir / "out";
+  const AppRun f = runCaseApp({"--case", "1", "--array", "minimal", "--law", "new", "--plant", "kinematic", "--video",
+                               "20", "--set", "control.duration_s=2", "-q", "-o", full.string()},
+                              dir, "full");
+  EXPECT_EQ(f.code, 3) << f.err;
+  EXPECT_TRUE(contains(f.err, "case1-minimal-new")) << f.err;
+  EXPECT_FALSE(fs::exists(full / "videos" / "case1-minimal-new.avi"));
+  EXPECT_FALSE(anyTemporary(full / "videos"));
+}
+
 // ---- vpprox_case: interruptions, kills, concurrent processes ----------------------------------
 
 // Issue 15 Why 3: after SIGTERM / SIGINT the CSV looked finished and no summary row said otherwise.
@@ -575,6 +605,8 @@ void expectInterruptedBy(int sig, int expectedCode)
   for (const auto &row : csv.rows) ASSERT_EQ(row.size(), csv.header.size()) << "no row cut";
   EXPECT_NEAR(std::stod(csv.rows.back()[0]), std::stod(sum.get(0, "t_end_s")), 1e-9);
   EXPECT_LT(std::stod(sum.get(0, "t_end_s")), 600.0) << "stopped early";
+  // The message gives the time as the CSV writes it: its last row's (not 13.490000).
+  EXPECT_TRUE(contains(sum.get(0, "message"), "interrupted after t = " + csv.rows.back()[0] + " s")) << sum.get(0, "message");
 }
 
 TEST(CaseAppSignals, SigtermStopsTheRunAndRecordsIt) { expectInterruptedBy(SIGTERM, 143); }

@@ -149,21 +149,31 @@ public:
     Open a video file. \param path must end in ".avi" (MJPG) or ".mp4" (mp4v).
     \param fps frame rate (Hz), in (0, 240]. \param size frame size (px), each in [16, 8192]
     (and even, as most codecs require).
+    The frames are written to a temporary in the same folder until finish().
     \return false if the arguments are invalid or OpenCV cannot open the writer; lastError() then
     says why (path, codec, fps, size). Closes a previously opened file first.
   */
   bool open(const std::string &path, double fps, const cv::Size &size);
   /*! Render and append one frame. \throw vpProximityException (badParameter) if not opened. */
   void add(const vpSceneSnapshot &snapshot);
-  /*! Finish and close the file (also done by the destructor). */
+  /*! Finishes the file: the frames go to a temporary in the same folder (".<name>.tmp.<pid>.<ext>"),
+      which is closed, read back (its frame count must be frameCount(): a file cut by a full disk
+      is caught), synced and renamed onto the path given to open(). A symbolic link or a folder
+      there is refused, never followed. \return false (lastError() names the file and the OS
+      error; nothing is left under the final name) on any failure; true when nothing is open. */
+  bool finish();
+  /*! Stops writing and removes the temporary: nothing appears under the final name. */
+  void abandon();
+  /*! finish() (also done by the destructor). */
   void close();
   bool isOpened() const { return m_writer.isOpened(); }  //!< open() succeeded and close() was not called
   int frameCount() const { return m_frames; }  //!< frames added since open()
-  const std::string &lastError() const { return m_lastError; }  //!< why the last open() failed (empty if it did not)
+  const std::string &lastError() const { return m_lastError; }  //!< why the last open() or finish() failed (empty if it did not)
 
 private:
   vpSceneRenderer m_renderer;
   cv::VideoWriter m_writer;
+  std::string m_path, m_temp;  //!< the final name, the temporary being written
   int m_frames{0};
   std::string m_lastError;
 };
