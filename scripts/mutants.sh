@@ -111,6 +111,9 @@ mutant sweep-set-on-axis-ok       $SWF "test_sweep" 's/      if (kv\.first == k)
 mutant ttc-not-converged          $LOOP "test_casestudy_app" 's/if (res\.status == vpRunStatus::Converged \&\& res\.steps > 0 \&\& I\.lastAbove < res\.tEnd)/if (res.steps > 0 \&\& I.lastAbove < res.tEnd)/'
 mutant sweep-shard-n-unbounded    $SWR "test_sweep" 's/if (!ok || k < 1 || k > n || n > kMaxShards)/if (!ok || k < 1 || k > n)/'
 mutant sweep-shard-csv-any-file   $SWA "test_sweep" 's/if (!fs::is_regular_file(st))$/if (false)/'
+# A result's fsync or close left unchecked (test_output_safety's LD_PRELOAD shim returns EIO).
+mutant result-close-unchecked     src/casestudy/vpOutputFile.cpp "test_output_safety" 's/^    if (::close(fd) != 0) fail("close", errno);$/    (void)::close(fd);/'
+mutant result-fsync-unchecked     src/casestudy/vpOutputFile.cpp "test_output_safety" 's/if (::fsync(m_fd) != 0) fail("fsync", errno);/(void)::fsync(m_fd);/'
 mutant yaml-second-document-ok    src/common/vpYamlSchema.h "test_input_schema test_sweep" 's/^  if (second > 0)$/  if (false)/'
 mutant yaml-str-tag-a-number      src/common/vpYamlSchema.h "test_input_schema test_sweep" 's/(n\.Tag() == "!" || n\.Tag() == "tag:yaml\.org,2002:str")/n.Tag() == "!"/'
 mutant yaml-fifo-waited-on        src/common/vpYamlSchema.h "test_input_schema test_sweep" 's/if (S_ISFIFO(st\.st_mode) || S_ISSOCK(st\.st_mode))/if (false)/'

@@ -15,6 +15,11 @@ vpprox_add_gtest(test_output_safety TIMEOUT 60 SOURCES test_output_safety.cpp LI
 target_compile_definitions(test_output_safety PRIVATE VPPROX_CASE_EXE="$<TARGET_FILE:vpprox_case>"
                                                       VPPROX_STABILITY_MAP_EXE="$<TARGET_FILE:vpprox_stability_map>")
 add_dependencies(test_output_safety vpprox_case vpprox_stability_map)
+# An LD_PRELOAD shim making fsync or close of a result's temporary fail with EIO.
+add_library(vpprox_test_eio_shim SHARED vpTestEioShim.cpp)
+target_link_libraries(vpprox_test_eio_shim PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(test_output_safety PRIVATE VPPROX_EIO_SHIM="$<TARGET_FILE:vpprox_test_eio_shim>")
+add_dependencies(test_output_safety vpprox_test_eio_shim)
 # The four readings of the normal error (issue 12).
 vpprox_add_gtest(test_casestudy_normal_estimate TIMEOUT 60 SOURCES testNormalEstimate.cpp LIBS casestudy)
 # The closed loop on both plants (issue 13.1) and the runner's values (issue 14.2-4): each case

@@ -551,6 +551,26 @@ TEST(CaseAppOutput, SymlinkAtTheCsvNameIsNotFollowed)
   EXPECT_TRUE(fs::is_symlink(out / kCsv));
 }
 
+// A failed fsync or close of a result's temporary (EIO, injected by an LD_PRELOAD shim): exit 3
+// naming the file and the error, nothing under the final name.
+TEST(CaseAppOutput, FsyncOrCloseFailureExits3)
+{
+  for (const char *call : {"fsync", "close"}) {
+    SCOPED_TRACE(call);
+    const TempDir dir(std::string("eio-") + call);
+    const fs::path out = dir / "out";
+    const AppRun r = run("/usr/bin/env", {std::string("LD_PRELOAD=") + VPPROX_EIO_SHIM, std::string("VPPROX_TEST_EIO=") + call,
+                                          VPPROX_CASE_EXE, "--case", "1", "--array", "minimal", "--law", "classical",
+                                          "--plant", "kinematic", "--set", "control.duration_s=1", "-q", "-o", out.string()},
+                         dir, "run", 0);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_TRUE(contains(r.err, (out / kCsv).string())) << r.err;
+    EXPECT_TRUE(contains(r.err, std::strerror(EIO))) << r.err;
+    EXPECT_FALSE(fs::exists(out / kCsv));
+    EXPECT_FALSE(anyTemporary(out));
+  }
+}
+
 // PNG snapshots and videos, as every result: through a temporary and a rename.
 TEST(CaseAppOutput, SnapshotsAndVideoAppearWhole)
 {
