@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../../src/casestudy/vpSweepDetail.h"
 #include "vpTestCsv.h"
 #include "vpTestProcess.h"
 #include "vpTestTempDir.h"
@@ -1018,6 +1019,42 @@ TEST(Sweep, SummaryPredictionTableIsRecomputedFromPoints)
       }
     }
   EXPECT_GE(mixed, 1u) << "a point-run predicted stable at one pose only";
+}
+
+TEST(Sweep, FuzzSeedsOfTheRowReadersAreReadWhole)
+{
+  // test/fuzz/corpus holds one valid input per reader mode of fuzz_config ('^' journal, '$' shard
+  // points.csv, '&' shard.txt) of its small sweep, so that the fuzzer starts from accepted inputs.
+  const vpCaseConfig cfg = loadCaseConfig(kConfig);
+  const vpSweepPlan plan(cfg, loadSweepFromString("sweep:\n  case: 4\n  plant: kinematic\n  axes:\n    - key: initial.rz_deg\n"
+                                                  "      values: [0, 10]\n",
+                                                  "small.yaml", cfg));
+  const std::string fp(64, 'a');
+  std::size_t seen = 0;
+  for (const auto &e : fs::directory_iterator(fs::path(VPPROX_SOURCE_DIR) / "test" / "fuzz" / "corpus")) {
+    const std::string text = readBytes(e.path());
+    if (text.empty()) continue;
+    SCOPED_TRACE(e.path().filename().string());
+    if (text[0] == '^') {
+      const auto js = vpSweepDetail::readJournalText(plan, text.substr(1), "journal",
+                                                     std::string(vpSweepDetail::kJournalMagic) + "fingerprint=" + fp, fp, 0,
+                                                     plan.runs());
+      EXPECT_EQ(js.done, 5u);
+      EXPECT_LT(js.complete, js.size) << "a torn last line";
+      ++seen;
+    } else if (text[0] == '$') {
+      std::vector<vpSweepRow> rows;
+      EXPECT_NO_THROW(vpSweepDetail::shardRowsText(plan, text.substr(1), "points.csv", fp, 1, 2, rows));
+      EXPECT_EQ(rows.size(), 4u);
+      ++seen;
+    } else if (text[0] == '&') {
+      const auto info = vpSweepDetail::parseShardInfo(text.substr(1), "shard.txt");
+      EXPECT_EQ(info.k, 1u);
+      EXPECT_EQ(info.n, 2u);
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, 3u);
 }
 
 // ------------------------------------------------------------------------------------------

@@ -6,7 +6,7 @@
 //   '%' : the rest is a robot data file (data/panda.yaml), walked with its schema
 //         (src/sim/vpPandaModelSchema.h; the model's own checks, with ViSP, are not linked here)
 //   '@' : the rest is a sweep file (config/sweeps/*.yaml), loaded against config/paper.yaml
-//   '#' : the rest is a journal (points.journal.csv) of a small fixed sweep, read back
+//   '^' : the rest is a journal (points.journal.csv) of a small fixed sweep, read back
 //   '$' : the rest is a shard's points.csv (shard 1 of 2 of that sweep), read back
 //   '&' : the rest is a shard folder's shard.txt
 //   else: the whole input is a YAML document given to loadCaseConfigFromString.
@@ -126,7 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     }
     return 0;
   }
-  if (!input.empty() && input[0] == '#') {
+  if (!input.empty() && input[0] == '^') {
     // The rows read back must be rows of the plan, each at most once, in the range.
     try {
       const std::string magic = std::string(vpSweepDetail::kJournalMagic) + "fingerprint=" + kFingerprint;
