@@ -127,7 +127,14 @@ for entry in "$root"/* "$root"/.[!.]*; do
   cp -a "$entry" "$src/"
 done
 
-all_targets=$(printf '%s\n' "${targets[@]}" | tr ' ' '\n' | sort -u | tr '\n' ' ')
+# The targets of the selected mutants only (a selection builds and runs only what it needs).
+sel_targets=()
+for i in "${!names[@]}"; do
+  [ -z "$only" ] || [[ "${names[$i]}" =~ $only ]] || continue
+  sel_targets+=("${targets[$i]}")
+done
+[ ${#sel_targets[@]} -gt 0 ] || { echo "mutants: no mutant matches '$only'"; exit 2; }
+all_targets=$(printf '%s\n' "${sel_targets[@]}" | tr ' ' '\n' | sort -u | tr '\n' ' ')
 echo "mutants: configuring and building the baseline ($all_targets)"
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DVPPROX_BUILD_BENCH=OFF > "$logs/configure.log" 2>&1
 # shellcheck disable=SC2086
