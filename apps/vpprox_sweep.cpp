@@ -207,17 +207,17 @@ int main(int argc, char **argv)
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   app.add_option("--set", cmd.sets, "override a configuration key for every point: --set control.duration_s=5 (repeatable)");
-  app.add_option("--shard", shard, "k/N: run only the k-th of N fixed slices of the point-runs, into <dir>/shard-k-of-N/ "
-                                   "(job arrays; then: vpprox_sweep merge <dir>)");
+  app.add_option("--shard", shard, "k/N (1 <= k <= N <= 100000): run only the k-th of N fixed slices of the point-runs, "
+                                   "into <dir>/shard-k-of-N/ (job arrays; then: vpprox_sweep merge <dir>)");
   app.add_flag("--quiet,-q", quiet, "no progress line on stderr");
   std::vector<std::string> mergeDirs;
   std::string mergeOutput;
   CLI::App *mergeCmd = app.add_subcommand("merge", "merge the finished shards of a sweep into points.csv and summary.md "
-                                                   "(the same bytes as one run)");
+                                                   "(the same bytes as one run), with provenance.txt");
   mergeCmd->add_option("dirs", mergeDirs, "folders holding shard-<k>-of-<N>/ (or the shard folders themselves)")->required();
   mergeCmd->add_option("--output,-o", mergeOutput, "where to write (default: the folder holding the shards)");
-  app.footer("Exit codes: 0 done; 2 bad option, configuration, sweep file or journal of another sweep (nothing "
-             "written); 3 a file could not be written (the message names it); 130 interrupted (SIGINT, SIGTERM, or "
+  app.footer("Exit codes: 0 done; 2 bad option, configuration, sweep file, or a journal or shard of other inputs "
+             "or with an edited, corrupted, duplicated or moved row (named with its file and line; nothing written); 3 a file could not be written (the message names it); 130 interrupted (SIGINT, SIGTERM, or "
              "an MPI rank lost: finished point-runs are kept in <dir>/points.journal.csv, rerun the same command, "
              "with or without mpirun, to resume).");
   try {
