@@ -66,10 +66,10 @@ class vpProximityCertificate
 public:
   /*! A closed interval [lo, hi] (lo == hi: one value). */
   struct Range {
-    double lo{0.0};
-    double hi{0.0};
-    double mid() const { return 0.5 * (lo + hi); }
-    double width() const { return hi - lo; }
+    double lo{0.0};                                   //!< lower end
+    double hi{0.0};                                   //!< upper end
+    double mid() const { return 0.5 * (lo + hi); }    //!< the centre
+    double width() const { return hi - lo; }          //!< hi - lo
   };
   /*! The estimated normal the law uses (the readings of the paper's theta that depend on the plane's
       coordinates only; the fitted plane and the estimate fixed in the base frame are not covered). */
@@ -80,37 +80,37 @@ public:
   /*! Model errors, each a range: theta (the normal error about z of F_E), the ring angle offset
       (+a on ring 1, -a on ring 2, the pattern of Tables II and III), the scales of r and d. */
   struct ErrorBox {
-    Range theta_deg{0.0, 0.0};
-    Range alpha_offset_deg{0.0, 0.0};
-    Range r_scale{1.0, 1.0};
-    Range d_scale{1.0, 1.0};
+    Range theta_deg{0.0, 0.0};         //!< theta (deg)
+    Range alpha_offset_deg{0.0, 0.0};  //!< the ring angle offset a (deg)
+    Range r_scale{1.0, 1.0};           //!< r^_i / r_i
+    Range d_scale{1.0, 1.0};           //!< d^_i / d_i
   };
   /*! A box of plane coordinates x = (D, rx, rz). */
   struct Region {
-    Range distance_m;
-    Range rx_deg;
-    Range rz_deg;
+    Range distance_m;  //!< D (m)
+    Range rx_deg;      //!< rx (deg)
+    Range rz_deg;      //!< rz (deg)
   };
   /*! What is certified: the true array (ring form: the error box is applied to its rings), the
       law and where it takes L_e, delta* (from the desired distance), the normal reading, the range. */
   struct Problem {
-    vpProximityArray trueArray{vpProximityArray::paperMinimal()};
+    vpProximityArray trueArray{vpProximityArray::paperMinimal()};  //!< the sensors as they are
     /*! Sign of the alpha offset per sensor (size N; empty: +1 on ring 1 (d > 0), -1 on ring 2). */
     std::vector<double> alphaOffsetSign;
-    vpServoProximity::vpControlLaw law{vpServoProximity::CLASSICAL_PSEUDO_INVERSE};
-    vpServoProximity::vpInteractionAt interaction{vpServoProximity::CURRENT};
-    NormalReading reading{ROTATED_TRUE};
+    vpServoProximity::vpControlLaw law{vpServoProximity::CLASSICAL_PSEUDO_INVERSE};  //!< the law
+    vpServoProximity::vpInteractionAt interaction{vpServoProximity::CURRENT};     //!< where L^_e is taken
+    NormalReading reading{ROTATED_TRUE};                                          //!< how n^_T is obtained
     double lambda{0.8};            //!< the gain (only scales the rate)
     double desiredDistance{0.20};  //!< D* (m): delta* = trueArray.desiredReadings(D*)
     double maxRange{1.0};          //!< every reading must be in (0, maxRange]
-    ErrorBox errors;
+    ErrorBox errors;  //!< the model errors (one point: lo == hi)
     /*! The shape of V: P solves M*^T P + P M* = 2 W with W = I + (1/k^2 - 1) u u^T, k = elongation
         (>= 1) and u = shapeAxis (unit; zero: the direction of e for a pure translation away from
         the goal). k = 1 is the plain Lyapunov equation; k > 1 stretches the level sets k times along
         u, the direction in which the distance error is large while the tilts' errors are small (a
         7 cm array turns a 35 deg tilt into a few cm of e, a 37 cm approach into 37 cm). */
     double elongation{1.0};
-    Eigen::Vector3d shapeAxis{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d shapeAxis{Eigen::Vector3d::Zero()};  //!< u (zero: the approach direction)
   };
   /*! Limits of the branch and bound. */
   struct Options {
@@ -118,22 +118,24 @@ public:
     int maxDepth{33};           //!< bisections of one box at most
     long maxBoxes{200000};      //!< boxes evaluated at most (the proof then stops at the queue's bound)
   };
+  /*! What certify() concluded. */
   enum Outcome {
     CERTIFIED,           //!< c > 0: S = {V < c} is a certified domain of attraction
     NOT_LOCALLY_STABLE,  //!< an eigenvalue of M* has Re <= 0 (or P is not positive definite): no certificate
     GOAL_NOT_PROVEN,     //!< dV/dt < 0 could not be proven around x* (c = 0): the proof does not close
     INVALID_PROBLEM      //!< the goal is outside the region, a sensor sees nothing at x*, a bad range
   };
-  static const char *toString(Outcome o);
+  static const char *toString(Outcome o);  //!< "certified", "not_locally_stable", ...
 
   /*! One box and why it limits c. */
   struct Limit {
     Region box;             //!< the box (or face) whose lower bound of V is c
-    std::string reason;     //!< "region boundary", "dV/dt < 0 not proven (q >= ...)", "sensor 2 ..."
+    std::string reason;     //!< why it limits c     //!< "region boundary", "dV/dt < 0 not proven (q >= ...)", "sensor 2 ..."
   };
+  /*! A certificate (or why there is none). */
   struct Result {
-    Outcome outcome{INVALID_PROBLEM};
-    std::string message;
+    Outcome outcome{INVALID_PROBLEM};  //!< the conclusion
+    std::string message;               //!< it in words, with what limits c
     Eigen::Matrix3d P{Eigen::Matrix3d::Zero()};  //!< V = e^T P e (P = R^T R exactly)
     Eigen::Matrix3d R{Eigen::Matrix3d::Zero()};  //!< upper-triangular Cholesky factor, V = |R e|^2
     double c{0.0};                               //!< the certified level: S = {V < c}
@@ -142,11 +144,12 @@ public:
     Eigen::Matrix3d W{Eigen::Matrix3d::Identity()};  //!< the right-hand side's shape (see Problem::elongation)
     std::complex<double> eigDesired[3];          //!< the spectrum of M* (nominal model)
     double minReEigDesired{0.0};                 //!< min Re(eig M*)
-    long boxesEvaluated{0}, boxesProven{0};
-    int maxDepthReached{0};
+    long boxesEvaluated{0};  //!< boxes whose proof was attempted
+    long boxesProven{0};     //!< proven boxes that meet {V < c}
+    int maxDepthReached{0};  //!< deepest bisection
     bool budgetExhausted{false};  //!< maxBoxes reached: c is the queue's bound (still rigorous)
     Limit limit;                  //!< what limits c
-    double desiredDistance{0.0};
+    double desiredDistance{0.0};  //!< D* of the problem (m)
 
     /*! V at the plane (D, rx, rz) (noise-free readings of the true array). */
     double value(const Problem &pb, double distance_m, double rx_deg, double rz_deg) const;

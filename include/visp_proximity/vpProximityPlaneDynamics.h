@@ -89,6 +89,7 @@ struct vpProximityPlaneDynamicsSettings {
                     //!< to the estimated array's hit points with the readings
   };
 
+  /*! The true and the estimated arrays; every other setting has the case study's default. */
   vpProximityPlaneDynamicsSettings(const vpProximityArray &trueSensors, const vpProximityArray &estimatedSensors)
     : trueArray(trueSensors), estArray(estimatedSensors)
   {
@@ -96,11 +97,11 @@ struct vpProximityPlaneDynamicsSettings {
 
   vpProximityArray trueArray;  //!< the sensors as they are (the readings, L_e true)
   vpProximityArray estArray;   //!< the sensors the law believes (same N and C)
-  vpServoProximity::vpControlLaw law{vpServoProximity::CLASSICAL_PSEUDO_INVERSE};
+  vpServoProximity::vpControlLaw law{vpServoProximity::CLASSICAL_PSEUDO_INVERSE};  //!< classical (eq. (12)) or new (eq. (20))
   double lambda{0.8};                                               //!< constant gain (1/s), > 0
   vpServoProximity::vpInteractionAt interaction{vpServoProximity::CURRENT};  //!< DESIRED: L_e at (delta*, n^)
   vpColVector deltaStar;                                            //!< delta* (N readings, m)
-  vpNormalReading normalReading{ROTATED_TRUE};
+  vpNormalReading normalReading{ROTATED_TRUE};  //!< how n^_T is obtained
   double theta{0.0};                                                //!< rad, about z_E
   vpProximity::Vec3 nStar{0.0, 1.0, 0.0};                           //!< n* in F_E (FIXED_DESIRED), unit
   double period{0.01};                                              //!< control period T (s), > 0
@@ -124,7 +125,9 @@ struct vpProximityPlaneStep {
   vpProximity::VecN delta;                   //!< the N readings (m)
   vpProximity::Vec3 n{vpProximity::Vec3::Zero()};   //!< the true normal
   vpProximity::Vec3 nHat{vpProximity::Vec3::Zero()};  //!< the normal the law used
-  double criterion{0.0}, lambdaMin{0.0}, minReEig{0.0};  //!< of M (trackStability only, else 0)
+  double criterion{0.0};  //!< min(O_i - rho_i) of M, eq. (18) (trackStability only, else 0)
+  double lambdaMin{0.0};  //!< lambda_m of M, eq. (16) (trackStability only, else 0)
+  double minReEig{0.0};   //!< min Re(eig M) (trackStability only, else 0)
 };
 
 /*! The outcome of simulate(), with the case-study runner's statuses and rules. */
@@ -156,11 +159,13 @@ public:
   /*! The scratch values of step() (the readings as vpColVector for the plane fit and the
       stability analysis); one per thread. */
   struct Workspace {
-    vpColVector delta, nHat, nTrue;
-    vpProximityPlaneFit fit;
-    vpProximityStabilityWorkspace stab;
-    vpProximity::Step law;
-    vpProximity::Reduced trueReduced;
+    vpColVector delta;                   //!< the readings
+    vpColVector nHat;                    //!< the normal the law uses
+    vpColVector nTrue;                   //!< the true normal
+    vpProximityPlaneFit fit;             //!< the fitted plane (FITTED)
+    vpProximityStabilityWorkspace stab;  //!< the stability analysis (trackStability)
+    vpProximity::Step law;               //!< the law's step
+    vpProximity::Reduced trueReduced;    //!< the true reduced model (eq. (8)/(11))
   };
 
   /*! Validates \p settings. \throw vpProximityException (badParameter, badDimension) naming the
@@ -169,7 +174,7 @@ public:
       for the duration and the hold), n* or theta not finite (n* not unit). */
   explicit vpProximityPlaneDynamics(const vpProximityPlaneDynamicsSettings &settings);
 
-  const vpProximityPlaneDynamicsSettings &settings() const { return m_s; }
+  const vpProximityPlaneDynamicsSettings &settings() const { return m_s; }  //!< the validated settings
   /*! A Workspace sized for these arrays. */
   Workspace makeWorkspace() const;
 
@@ -228,7 +233,7 @@ private:
 
 /*! The outcome of vpProximityPlaneDynamics::simulate(): the case-study runner's summary values. */
 struct vpProximityPlaneRun {
-  vpProximityPlaneDynamics::Status status{vpProximityPlaneDynamics::NOT_CONVERGED};
+  vpProximityPlaneDynamics::Status status{vpProximityPlaneDynamics::NOT_CONVERGED};  //!< how the run ended
   const char *reason{""};          //!< what stopped the run (a static string)
   int badSensor{-1};               //!< the sensor at fault (0-based) for TARGET_LOST, else -1
   int steps{0};                    //!< logged steps (0: the target was lost at t = 0)
