@@ -21,6 +21,11 @@ else()
 endif()
 vpprox_set_warnings(vpprox_sweep)
 
+# vpprox_domain: sampled, certified and robust convergence domains and error budgets.
+add_executable(vpprox_domain vpprox_domain.cpp)
+target_link_libraries(vpprox_domain PRIVATE casestudy CLI11::CLI11)
+vpprox_set_warnings(vpprox_domain)
+
 # Example (issue 17, item 4): the proximity servo loop against vpRobot, on the simulated Panda (and
 # on vpRobotFranka where ViSP has libfranka). Built with the project; installed as a source example
 # (by the top-level CMakeLists.txt, also without the tools).
@@ -29,4 +34,4 @@ target_link_libraries(servo_on_robot PRIVATE proximity sim)
 vpprox_set_warnings(servo_on_robot)
 
 # Installed tools, with the configuration and the scripts beside the data (README, "Installing").
-install(TARGETS vpprox_case vpprox_stability_map vpprox_sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS vpprox_case vpprox_stability_map vpprox_sweep vpprox_domain RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,6 +8,7 @@
 #   BENCH_FILTER='BM_ControlStep' scripts/bench.sh   # only some benchmarks (suite timing still runs)
 #   SKIP_SUITE=1 scripts/bench.sh        # no suite timing
 #   SKIP_PEER=1 scripts/bench.sh         # no MuJoCo peer (issue 20; needs libmujoco-dev)
+#   SKIP_DOMAIN=1 scripts/bench.sh       # no vpprox_domain timing (64^3 sampled domain + one certificate)
 # Ratios are computed inside vpprox_bench from measurements of the same run (median of REPS
 # repetitions, benchmarks interleaved at random), which is what counts on a shared machine.
 set -euo pipefail
@@ -178,6 +179,18 @@ PY
 else
   echo "peer: vpprox_bench_peer does not build (no libmujoco-dev?) or SKIP_PEER=1, skipped" | tee -a "$RESULTS/bench.txt"
 fi
+# vpprox_domain's target: a 64^3 sampled domain and one certificate within 60 s (2 cores).
+if [ "${SKIP_DOMAIN:-0}" != 1 ] && cmake --build "$BUILD_DIR" -j "$JOBS" --target vpprox_domain > "$BUILD_DIR.domain-build.log" 2>&1; then
+  out="$(mktemp -d)"
+  t=$( { TIMEFORMAT='%R %U %S'; time "$BUILD_DIR/apps/vpprox_domain" -c "$root/config/paper.yaml" \
+         -s "$root/config/domains/bench64.yaml" -o "$out" -q -j "$JOBS" > /dev/null; } 2>&1 | tail -1 )
+  read -r wall user sys <<< "$t"
+  printf "domain: 64^3 sampled domain + one certificate (config/domains/bench64.yaml, %s jobs): %.1f s wall, %.1f s CPU  target <= 60 s wall: %s\n" \
+    "$JOBS" "$wall" "$(echo "$user + $sys" | bc -l)" "$( [ "$(echo "$wall <= 60" | bc -l)" = 1 ] && echo met || echo MISSED)" | tee -a "$RESULTS/bench.txt"
+  rm -rf "$out"
+else
+  echo "domain: vpprox_domain does not build or SKIP_DOMAIN=1, skipped" | tee -a "$RESULTS/bench.txt"
+fi
 echo "== summary"
-grep -E "^ratio|^overhead|^same, set-up|^real-time|^suite|^sweep|^peer|MISSED|met$" "$RESULTS/bench.txt" || true
+grep -E "^ratio|^overhead|^same, set-up|^real-time|^suite|^sweep|^peer|^domain|MISSED|met$" "$RESULTS/bench.txt" || true
 echo "== full output: $RESULTS/bench.txt, JSON: $RESULTS/bench.json"

@@ -204,6 +204,25 @@ def parse_args(argv):
     return a
 
 
+def domains_section(res):
+    """The convergence domains of vpprox_domain (results/domains/<name>/summary.md), when run."""
+    base = os.path.join(res, "domains")
+    if not os.path.isdir(base):
+        return []
+    out = ["## Convergence domains with a certificate (vpprox_domain)", ""]
+    for name in sorted(os.listdir(base)):
+        summ = os.path.join(base, name, "summary.md")
+        if not os.path.isfile(summ):
+            continue
+        with open(summ) as f:
+            text = f.read().replace("# Convergence domains", "### Convergence domains").replace("\n## ", "\n#### ")
+        out += [text, ""]
+        figs = sorted(g for g in os.listdir(os.path.join(base, name, "figures")) if g.endswith(".png")) \
+            if os.path.isdir(os.path.join(base, name, "figures")) else []
+        out += [f"![{g}](domains/{name}/figures/{g})" for g in figs] + [""]
+    return out
+
+
 def main(argv=None):
     args = parse_args(sys.argv[1:] if argv is None else argv)
     res, summary = args.results, args.summary
@@ -311,6 +330,7 @@ def main(argv=None):
         out += ["```", "", "![stability_map.png](figures/stability_map.png)", ""]
     out += normal_readings_section(res)
     out += variants_section(res, summary)
+    out += domains_section(res)
     notes = os.path.join(root, "docs", "differences.md")
     if os.path.exists(notes):
         out += ["## Differences from the paper and their likely causes", ""]

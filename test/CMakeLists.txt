@@ -23,6 +23,10 @@ add_subdirectory(casestudy)
 add_test(NAME spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_spdx.sh ${PROJECT_SOURCE_DIR})
 # scripts/update_schema_docs.sh regenerates the schema-generated texts (README tables, fuzz
 # dictionary, paper.yaml's key comments) on a copy: unchanged when current, rewritten when stale.
+# vpprox_domain end to end on a small domain file, its maps and its first refusals.
+add_test(NAME domain_smoke COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_domain_smoke.sh $<TARGET_FILE:vpprox_domain>
+                                   ${PROJECT_SOURCE_DIR})
+set_tests_properties(domain_smoke PROPERTIES TIMEOUT 300)
 add_test(NAME update_schema_docs COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_update_schema_docs.sh
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_subdirectory(install)

@@ -12,6 +12,7 @@ add_library(casestudy STATIC
   vpOutputFile.cpp
   vpCasePrediction.cpp
   vpCaseDynamics.cpp
+  vpCaseDomain.cpp
   vpSweep.cpp
   vpPackagePaths.cpp
   vpSweepFile.cpp

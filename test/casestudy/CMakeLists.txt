@@ -46,3 +46,6 @@ add_dependencies(test_input_schema vpprox_case)
 vpprox_add_gtest(test_casestudy_prediction TIMEOUT 300 SOURCES test_prediction.cpp LIBS casestudy)
 # The reduced plane dynamics against the kinematic plant (issue 25 item 2): 34 kinematic runs of 10 s.
 vpprox_add_gtest(test_casestudy_dynamics TIMEOUT 300 SOURCES test_dynamics.cpp LIBS casestudy)
+# vpprox_domain's engine: the domain file, the certificate problem of a case, certificates against
+# the reduced dynamics and the kinematic plant started inside them.
+vpprox_add_gtest(test_casestudy_domain TIMEOUT 300 SOURCES test_domain.cpp LIBS casestudy)
