@@ -2,6 +2,7 @@
 // Sweeps of the case study: the sweep file, its points, the point-runs, the journal and the
 // outputs. See vpSweep.h.
 #include <casestudy/vpSweep.h>
+#include <casestudy/vpCaseDynamics.h>
 
 #include "vpSweepDetail.h"
 #include "vpYamlRead.h"
@@ -127,9 +128,21 @@ std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run
     const vpCasePrediction pred = vpPredictCase(*cfgPoint, s.caseId, row.array, law);
     if (pred.criterionInitial) row.predictedInitial = num(*pred.criterionInitial);
     if (pred.criterionDesired) row.predictedDesired = num(*pred.criterionDesired);
+    if (pred.minReEigInitial) row.predictedMinReEigInitial = num(*pred.minReEigInitial);
+    if (pred.minReEigDesired) row.predictedMinReEigDesired = num(*pred.minReEigDesired);
     if (!pred.message.empty()) message = "prediction: " + pred.message;
   } catch (const std::exception &e) {
     message = std::string("prediction: ") + e.what();
+  }
+  // The reduced plane dynamics from the initial pose (no plant): the predicted outcome.
+  try {
+    const vpProximityPlaneDynamics dyn(vpCaseDynamicsSettings(*cfgPoint, s.caseId, row.array, law, true));
+    const vpProximityPlaneRun pr = dyn.simulate(vpCaseDynamicsInitialPose(*cfgPoint));
+    row.predictedStatus = toString(toRunStatus(pr.status));
+    if (pr.status == vpProximityPlaneDynamics::CONVERGED && pr.timeToConverge)
+      row.predictedTimeToConverge = num(*pr.timeToConverge);
+  } catch (const std::exception &e) {
+    message += std::string(message.empty() ? "" : "; ") + "reduced dynamics: " + e.what();
   }
   vpRunSpec spec;
   spec.caseId = s.caseId;
@@ -145,6 +158,7 @@ std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run
       row.finalErrorTrue = num(r.finalErrorTrue);
       row.minCriterion = num(r.minCriterion);
       row.minLambdaMin = num(r.minLambdaMin);
+      row.minMinReEig = num(r.minMinReEig);
       row.tEnd = num(r.tEnd);
     }
     if (r.timeToConverge && r.status == vpRunStatus::Converged) row.timeToConverge = num(*r.timeToConverge);
@@ -528,10 +542,12 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
   struct Counts {
     std::size_t total{0}, converged{0}, refused{0};
     std::size_t table[3][2]{};  // predicted stable / unstable / none  x  converged / not
+    // agreement of each predictor with the simulated outcome (converged or not): agree, compared
+    std::size_t agree[4]{}, compared[4]{};
     std::map<std::string, std::size_t> statuses;
   };
   std::vector<Counts> counts(s.arrays.size() * s.laws.size());
-  std::vector<const vpSweepRow *> disagree;
+  std::vector<const vpSweepRow *> disagree, disagreeDynamics;
   for (const vpSweepRow &r : rows) {
     const std::size_t a = static_cast<std::size_t>(std::find(s.arrays.begin(), s.arrays.end(), r.array) - s.arrays.begin());
     std::size_t l = 0;
@@ -550,6 +566,20 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
     const int pred = (pi && pd) ? ((*pi > 0 && *pd > 0) ? 0 : 1) : 2;
     ++c.table[pred][conv ? 0 : 1];
     if ((pred == 0 && !conv) || (pred == 1 && conv)) disagree.push_back(&r);
+    // The four predictors: Gershgorin at the initial pose, at the desired pose, the spectrum at the
+    // desired pose (min Re > 0: locally stable), the reduced dynamics (predicted converged).
+    const std::optional<double> re = value(r.predictedMinReEigDesired);
+    const std::optional<bool> says[4] = {pi ? std::optional<bool>(*pi > 0) : std::nullopt,
+                                         pd ? std::optional<bool>(*pd > 0) : std::nullopt,
+                                         re ? std::optional<bool>(*re > 0) : std::nullopt,
+                                         r.predictedStatus.empty() ? std::nullopt
+                                                                   : std::optional<bool>(r.predictedStatus == "converged")};
+    for (int k = 0; k < 4; ++k)
+      if (says[k]) {
+        ++c.compared[k];
+        c.agree[k] += *says[k] == conv;
+      }
+    if (says[3] && *says[3] != conv) disagreeDynamics.push_back(&r);
   }
 
   o << "\n## Success rate (converged / total)\n\n"
@@ -583,6 +613,40 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
       o << "\nPrediction and simulation agree on " << agree << " of " << both << " point-runs (" << pct(agree, both)
         << ").\n";
     }
+
+  o << "\n## Each predictor against the simulated outcome\n\n"
+       "Agreement with the simulated outcome (converged or not) of: the Gershgorin criterion (eq. (18)) > 0 at the "
+       "initial pose, at the desired pose; the spectrum of M at the desired pose (every eigenvalue with Re > 0: "
+       "locally exponentially stable); the reduced plane dynamics from the initial pose (noise-free, the kinematic "
+       "loop without the arm: predicted converged). Point-runs without the predictor's value are left out.\n\n"
+       "| array | law | Gershgorin, initial | Gershgorin, desired | spectrum, desired | reduced dynamics |\n"
+       "|---|---|---|---|---|---|\n";
+  for (std::size_t a = 0; a < s.arrays.size(); ++a)
+    for (std::size_t l = 0; l < s.laws.size(); ++l) {
+      const Counts &c = counts[a * s.laws.size() + l];
+      o << "| " << s.arrays[a] << " | " << toString(s.laws[l]) << " |";
+      for (int k = 0; k < 4; ++k)
+        o << " " << c.agree[k] << " / " << c.compared[k] << " (" << pct(c.agree[k], c.compared[k]) << ") |";
+      o << "\n";
+    }
+  o << "\n## Points where the reduced dynamics and the simulation disagree\n\n";
+  if (disagreeDynamics.empty()) {
+    o << "None.\n";
+  } else {
+    o << std::min(disagreeDynamics.size(), maxListed) << " of " << disagreeDynamics.size()
+      << " listed (all are in points.csv).\n\n| point | array | law |";
+    for (const auto &ax : s.axes) o << " " << ax.key << " |";
+    o << " status | time to converge | predicted status | predicted time | final error (m) |\n|---|---|---|";
+    for (std::size_t k = 0; k < s.axes.size(); ++k) o << "---|";
+    o << "---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < disagreeDynamics.size() && i < maxListed; ++i) {
+      const vpSweepRow &r = *disagreeDynamics[i];
+      o << "| " << r.point << " | " << r.array << " | " << r.law << " |";
+      for (const auto &v : r.values) o << " " << v << " |";
+      o << " " << r.status << " | " << r.timeToConverge << " | " << r.predictedStatus << " | " << r.predictedTimeToConverge
+        << " | " << r.finalErrorTrue << " |\n";
+    }
+  }
 
   o << "\n## Points where prediction and simulation disagree\n\n";
   if (disagree.empty()) {

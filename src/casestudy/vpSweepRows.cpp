@@ -57,14 +57,17 @@ std::vector<std::string> splitFields(const std::string &line)
   return f;
 }
 
+// The fields of a row besides the axes' values: point, array, law, status, 12 values, message.
+constexpr std::size_t kRowFields = 17;
+
 // What is wrong with a line that does not parse as a row of the plan (for the messages).
 std::string rowProblem(const vpSweepPlan &plan, const std::string &line)
 {
   const vpSweepSpec &s = plan.spec();
   const std::vector<std::string> f = splitFields(line);
   const std::size_t nAxes = s.axes.size();
-  if (f.size() != 12 + nAxes)
-    return std::to_string(f.size()) + " fields, a row of this sweep has " + std::to_string(12 + nAxes);
+  if (f.size() != kRowFields + nAxes)
+    return std::to_string(f.size()) + " fields, a row of this sweep has " + std::to_string(kRowFields + nAxes);
   if (f[0].empty() || f[0].size() > 9 || f[0].find_first_not_of("0123456789") != std::string::npos)
     return "point '" + f[0] + "' is not a point number";
   const std::size_t p = std::stoul(f[0]);
@@ -84,6 +87,14 @@ std::string rowProblem(const vpSweepPlan &plan, const std::string &line)
   for (std::size_t k = 0; k < 7; ++k)
     if (!measuredField(f[4 + nAxes + k])) return std::string(names[k]) + " '" + f[4 + nAxes + k] + "' is not a finite number";
   if (!f[4 + nAxes].empty() && st != "converged") return "time_to_converge_s is set, the status is " + st;
+  const char *more[] = {"min_min_re_eig", "predicted_min_re_eig_initial", "predicted_min_re_eig_desired"};
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!measuredField(f[11 + nAxes + k])) return std::string(more[k]) + " '" + f[11 + nAxes + k] + "' is not a finite number";
+  const std::string &ps = f[14 + nAxes];
+  if (!ps.empty() && std::find(std::begin(kStatuses), std::end(kStatuses), ps) == std::end(kStatuses))
+    return "predicted_status '" + ps + "' is not a status";
+  if (!measuredField(f[15 + nAxes])) return "predicted_time_to_converge_s '" + f[15 + nAxes] + "' is not a finite number";
+  if (!f[15 + nAxes].empty() && ps != "converged") return "predicted_time_to_converge_s is set, predicted_status is " + ps;
   return "";
 }
 
@@ -138,7 +149,8 @@ std::optional<vpSweepRow> parseRow(const vpSweepPlan &plan, const std::string &l
   r.values.assign(f.begin() + 3, f.begin() + 3 + static_cast<long>(nAxes));
   std::size_t k = 3 + nAxes;
   for (std::string *x : {&r.status, &r.timeToConverge, &r.finalErrorTrue, &r.minCriterion, &r.minLambdaMin,
-                         &r.predictedInitial, &r.predictedDesired, &r.tEnd, &r.message})
+                         &r.predictedInitial, &r.predictedDesired, &r.tEnd, &r.minMinReEig, &r.predictedMinReEigInitial,
+                         &r.predictedMinReEigDesired, &r.predictedStatus, &r.predictedTimeToConverge, &r.message})
     *x = f[k++];
   run = (r.point * s.arrays.size() + static_cast<std::size_t>(a - s.arrays.begin())) * s.laws.size() + l;
   return r;
@@ -410,7 +422,8 @@ std::string vpSweepHeader(const vpSweepSpec &spec)
   std::string h = "point,array,law";
   for (const auto &a : spec.axes) h += "," + a.key;
   h += ",status,time_to_converge_s,final_error_true_m,min_criterion,min_lambda_min,predicted_criterion_initial,"
-       "predicted_criterion_desired,t_end_s,message\n";
+       "predicted_criterion_desired,t_end_s,min_min_re_eig,predicted_min_re_eig_initial,predicted_min_re_eig_desired,"
+       "predicted_status,predicted_time_to_converge_s,message\n";
   return h;
 }
 
@@ -419,7 +432,9 @@ std::string vpSweepRowText(const vpSweepRow &r)
   std::string s = std::to_string(r.point) + "," + r.array + "," + r.law;
   for (const auto &v : r.values) s += "," + v;
   for (const std::string *f : {&r.status, &r.timeToConverge, &r.finalErrorTrue, &r.minCriterion, &r.minLambdaMin,
-                               &r.predictedInitial, &r.predictedDesired, &r.tEnd, &r.message})
+                               &r.predictedInitial, &r.predictedDesired, &r.tEnd, &r.minMinReEig,
+                               &r.predictedMinReEigInitial, &r.predictedMinReEigDesired, &r.predictedStatus,
+                               &r.predictedTimeToConverge, &r.message})
     s += "," + *f;
   s += '\n';
   return s;

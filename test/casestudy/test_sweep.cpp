@@ -486,7 +486,9 @@ TEST(Sweep, JobsDoNotChangeTheBytes)
   const std::vector<std::string> header{"point", "array", "law", "cases[id=4].normal_error_deg", "initial.rx_deg",
                                         "status", "time_to_converge_s", "final_error_true_m", "min_criterion",
                                         "min_lambda_min", "predicted_criterion_initial", "predicted_criterion_desired",
-                                        "t_end_s", "message"};
+                                        "t_end_s", "min_min_re_eig", "predicted_min_re_eig_initial",
+                                        "predicted_min_re_eig_desired", "predicted_status", "predicted_time_to_converge_s",
+                                        "message"};
   EXPECT_EQ(t.header, header);
   ASSERT_EQ(t.rows.size(), 24u);
   std::size_t r = 0;
@@ -747,7 +749,7 @@ TEST(Sweep, EditedJournalsAreRefusedNamingTheLine)
   journal = journal.substr(0, journal.rfind('\n') + 1);  // without a torn last line
   const std::vector<std::string> j = lines(journal);
   ASSERT_GE(j.size(), 2u + 6u);
-  expectWholeJournal(journal, 13);
+  expectWholeJournal(journal, 18);
 
   const std::string row = j[2];  // line 3: the first point-run
   auto field = [&](const std::string &l, std::size_t k) {
@@ -838,7 +840,7 @@ TEST(Sweep, KilledResumedAndKilledAgainKeepsEveryLineWhole)
   ASSERT_TRUE(killMidSweep(file, out, first + 5 - 2)) << "the resumed sweep finished before it could be killed";
   std::string j = readBytes(journal);
   j = j.substr(0, j.rfind('\n') + 1);
-  expectWholeJournal(j, 13);  // the torn line was dropped, not glued to the next one
+  expectWholeJournal(j, 18);  // the torn line was dropped, not glued to the next one
   EXPECT_EQ(j.find("classi\n"), std::string::npos);
   const AppRun resumed = sweep(file, out, "--jobs 2", dir);
   ASSERT_EQ(resumed.code, 0) << resumed.err;

@@ -134,6 +134,10 @@ struct vpSweepRow {
   std::vector<std::string> values;  //!< one per axis
   std::string status;               //!< a run status (README), "refused" or "error"
   std::string timeToConverge, finalErrorTrue, minCriterion, minLambdaMin, predictedInitial, predictedDesired, tEnd;
+  /*! The run's minimum of min Re(eig M); the spectrum's min Re at the initial and desired poses
+      (vpPredictCase); the reduced plane dynamics' status and time to converge from the initial
+      pose (vpCaseDynamics, board edges checked; empty when it does not model the point). */
+  std::string minMinReEig, predictedMinReEigInitial, predictedMinReEigDesired, predictedStatus, predictedTimeToConverge;
   std::string message;              //!< commas replaced by ';'
 };
 
