@@ -240,7 +240,7 @@ struct vpProximityPlaneRun {
   double tEnd{0.0};                //!< time of the last logged step (s)
   double initialError{0.0};        //!< |e(0)| (m)
   double finalError{0.0};          //!< |e| at the last logged step (m)
-  std::optional<double> timeToConverge;  //!< last time some |e_i| >= threshold, + T (when before tEnd)
+  std::optional<double> timeToConverge;  //!< last time some |e_i| >= threshold, + T (CONVERGED runs only)
   double minCriterion{0.0};        //!< min over the run of eq. (18) (0 without trackStability or step)
   double minLambdaMin{0.0};        //!< min over the run of lambda_m, eq. (16) (idem)
   double minMinReEig{0.0};         //!< min over the run of min Re(eig M) (idem)

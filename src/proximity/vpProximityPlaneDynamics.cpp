@@ -382,7 +382,8 @@ vpProximityPlaneRun vpProximityPlaneDynamics::simulate(const vpProximityPlaneSta
     run.status = held ? CONVERGED : NOT_CONVERGED;
     run.reason = held ? "noise-free task error below threshold for the last hold time" : "duration elapsed";
   }
-  if (run.steps > 0 && lastAbove < run.tEnd) run.timeToConverge = lastAbove + T;
+  // As the case-study runner: a time to converge only for a converged run.
+  if (run.status == CONVERGED && run.steps > 0 && lastAbove < run.tEnd) run.timeToConverge = lastAbove + T;
   if (run.steps == 0) {
     run.minCriterion = run.minLambdaMin = run.minMinReEig = 0.0;
     run.finalState = x0;

@@ -144,8 +144,11 @@ TEST(RunnerValuesConvergence, TimeToConvergeIsTheRuleAppliedToTheCsv)
   EXPECT_LT(maxAbsTrueError(cc, cc.size() - 1), cfg.stop.convergence_threshold_m) << "the cut run ends below";
   EXPECT_EQ(rc.status, vpRunStatus::NotConverged) << rc.message;
   EXPECT_FALSE(convergedFromCsv(cc, cfg));
-  ASSERT_TRUE(rc.timeToConverge.has_value());
-  EXPECT_NEAR(*rc.timeToConverge, *ttc, 1e-9) << "same trajectory, same time to converge";
+  // One meaning per number: a run that is not converged has no time to converge (the same
+  // trajectory entered the band at *ttc, which the CSV shows).
+  EXPECT_FALSE(rc.timeToConverge.has_value()) << "time to converge of a not-converged run";
+  EXPECT_NEAR(timeToConvergeFromCsv(cc, cfg.stop.convergence_threshold_m).value_or(-1.0), *ttc, 1e-9)
+      << "same trajectory, same entry into the band";
   // Cut exactly one hold after convergence: converged.
   vpCaseConfig hold = cfg;
   std::snprintf(buf, sizeof(buf), "control.duration_s=%.2f", *ttc + cfg.stop.convergence_hold_s);
@@ -174,9 +177,10 @@ TEST(RunnerValuesConvergence, EndOfDurationAgreesWithEndOnConvergence)
     std::snprintf(buf, sizeof(buf), "control.duration_s=%.2f", duration);
     applyOverride(cut, buf);
     const vpRunResult r = runCase(cut, runSpec(1, "minimal", vpCaseLaw::classical, kBullet, {}));
-    ASSERT_TRUE(r.timeToConverge.has_value()) << buf;
-    EXPECT_NEAR(*r.timeToConverge, *early.timeToConverge, 1e-9) << buf;
-    const bool held = duration - *r.timeToConverge >= cfg.stop.convergence_hold_s - 1e-9;
+    const bool held = duration - *early.timeToConverge >= cfg.stop.convergence_hold_s - 1e-9;
+    // A time to converge only for a converged run (one meaning per number).
+    EXPECT_EQ(r.timeToConverge.has_value(), held) << buf;
+    if (r.timeToConverge) EXPECT_NEAR(*r.timeToConverge, *early.timeToConverge, 1e-9) << buf;
     EXPECT_EQ(r.status, held ? vpRunStatus::Converged : vpRunStatus::NotConverged)
         << buf << ": " << r.message << (held ? "" : "\nthe run held below the threshold for hold - T only: the status at the end of the duration "
                                 "(vpClosedLoop::finish) disagrees with the end_on_convergence rule, which did not stop "
