@@ -472,7 +472,8 @@ void checkRange(const vpProximityCertificate::Range &r, const char *name, bool p
 }
 
 // ---- the branch and bound -----------------------------------------------------------------------
-constexpr int kDims = 7;  // D, rx, rz (state) and theta, alpha offset, r scale, d scale (model errors)
+constexpr int kDims = 7;
+constexpr double kErrorSplitLag = 16.0;  // D, rx, rz (state) and theta, alpha offset, r scale, d scale (model errors)
 struct Box {
   double lo[kDims], hi[kDims];
   int depth{0};
@@ -853,7 +854,10 @@ vpProximityCertificate::Result vpProximityCertificate::certify(const Problem &pb
         double w = 0.0;
         for (int d = 0; d < kDims; ++d) {
           if (!(scale[d] > 0.0)) continue;
-          const double rel = (b.hi[d] - b.lo[d]) / scale[d];
+          // A model-error coordinate is split only once the state's are kErrorSplitLag times finer
+          // (relative to their ranges): the error box is a parameter of the proof, the state the
+          // domain, and splitting both alike multiplies the boxes without tightening V's bound.
+          const double rel = (b.hi[d] - b.lo[d]) / scale[d] / (d >= 3 ? kErrorSplitLag : 1.0);
           if (rel > w) {
             w = rel;
             best = d;
