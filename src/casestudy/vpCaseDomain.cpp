@@ -98,14 +98,7 @@ DomainSchema makeSchema()
         l.spec.arrays = names;
         return;
       }
-      const auto items = readList(w.R, v.node, w.path, 1, names.size(), "arrays of " + l.cfg->source_name);
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const std::string p = indexPath(w.path, i);
-        const std::string a = readEnum(w.R, items[i], p, names);
-        if (std::find(l.spec.arrays.begin(), l.spec.arrays.end(), a) != l.spec.arrays.end())
-          w.R.fail(items[i], p, "value '" + a + "' is repeated; allowed: each array at most once");
-        l.spec.arrays.push_back(a);
-      }
+      l.spec.arrays = readNameList(w.R, v.node, w.path, names, "arrays of " + l.cfg->source_name, "array");
     };
     s.add(e);
   }
@@ -204,14 +197,7 @@ DomainSchema makeSchema()
     e.set = [](DomainLoad &l, const Value &v, const Where &w) {
       if (!v.present) return;
       l.spec.budget = true;
-      const auto items = readList(w.R, v.node, w.path, 1, 4, "budget parameters");
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const std::string p = indexPath(w.path, i);
-        const std::string a = readEnum(w.R, items[i], p, kBudgetNames);
-        if (std::find(l.spec.budgetParameters.begin(), l.spec.budgetParameters.end(), a) != l.spec.budgetParameters.end())
-          w.R.fail(items[i], p, "value '" + a + "' is repeated; allowed: each parameter at most once");
-        l.spec.budgetParameters.push_back(a);
-      }
+      l.spec.budgetParameters = readNameList(w.R, v.node, w.path, kBudgetNames, "budget parameters", "parameter");
     };
     s.add(e);
   }

@@ -27,6 +27,24 @@ inline const std::vector<std::string> &lawNames()
   return names;
 }
 
+/*! A list of 1 to allowed.size() names among \p allowed, each at most once (sweep.arrays,
+    domain.arrays, domain.budget.parameters); \p noun names one of them in the refusal. */
+inline std::vector<std::string> readNameList(const Reader &R, const YAML::Node &n, const std::string &path,
+                                             const std::vector<std::string> &allowed, const std::string &what,
+                                             const std::string &noun)
+{
+  std::vector<std::string> out;
+  const auto items = readList(R, n, path, 1, allowed.size(), what);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string p = indexPath(path, i);
+    const std::string a = readEnum(R, items[i], p, allowed);
+    if (std::find(out.begin(), out.end(), a) != out.end())
+      R.fail(items[i], p, "value '" + a + "' is repeated; allowed: each " + noun + " at most once");
+    out.push_back(a);
+  }
+  return out;
+}
+
 /*! A list of 1 or 2 laws among classical, new, without repeats (control.laws, sweep.laws). */
 inline std::vector<vpCaseLaw> readLawList(const Reader &R, const YAML::Node &n, const std::string &path)
 {
