@@ -405,7 +405,7 @@ vpDomainResult vpRunDomain(const vpCaseConfig &cfg, const vpDomainSpec &spec, co
     p.elongation = k;
     const Cert::Result r = Cert::certify(p, spec.region, opt);
     const double reach = reachOf(cfg, p, r);
-    if (first || reach > out.initialReach || (reach == out.initialReach && r.c > out.cert.c && k == out.elongation)) {
+    if (first || reach > out.initialReach) {  // c of two shapes is not comparable: the reach is
       out.cert = r;
       out.elongation = k;
       out.initialReach = reach;
