@@ -555,6 +555,11 @@ TEST(CaseAppOutput, SymlinkAtTheCsvNameIsNotFollowed)
 // naming the file and the error, nothing under the final name.
 TEST(CaseAppOutput, FsyncOrCloseFailureExits3)
 {
+#if defined(__SANITIZE_ADDRESS__)
+  // The shim would have to come before the ASan runtime in the library list, which ASan refuses
+  // (exit 1, "ASan runtime does not come first"); the Release suite runs this test.
+  GTEST_SKIP() << "LD_PRELOAD shim and AddressSanitizer: run in the Release suite";
+#endif
   for (const char *call : {"fsync", "close"}) {
     SCOPED_TRACE(call);
     const TempDir dir(std::string("eio-") + call);
