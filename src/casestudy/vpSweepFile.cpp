@@ -307,16 +307,7 @@ SweepSchema makeSchema()
     e.required = false;
     e.defaultDoc = "every array of the configuration";
     e.allowedDoc = "a list of array names of the configuration, each at most once";
-    e.set = [](SweepLoad &l, const Value &v, const Where &w) {
-      std::vector<std::string> names;
-      for (const auto &a : l.cfg->arrays)
-        names.push_back(a.name);
-      if (!v.present) {
-        l.spec.arrays = names;
-        return;
-      }
-      l.spec.arrays = readNameList(w.R, v.node, w.path, names, "arrays of " + l.cfg->source_name, "array");
-    };
+    e.set = [](SweepLoad &l, const Value &v, const Where &w) { l.spec.arrays = readArraysOrAll(*l.cfg, v, w); };
     s.add(e);
   }
   {

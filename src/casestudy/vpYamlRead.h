@@ -45,6 +45,16 @@ inline std::vector<std::string> readNameList(const Reader &R, const YAML::Node &
   return out;
 }
 
+/*! The arrays a file runs (sweep.arrays, domain.arrays): every array of \p cfg when the key is
+    absent, else a list of its array names, each at most once. */
+inline std::vector<std::string> readArraysOrAll(const vpCaseConfig &cfg, const Value &v, const Where &w)
+{
+  std::vector<std::string> names;
+  for (const auto &a : cfg.arrays) names.push_back(a.name);
+  if (!v.present) return names;
+  return readNameList(w.R, v.node, w.path, names, "arrays of " + cfg.source_name, "array");
+}
+
 /*! A list of 1 or 2 laws among classical, new, without repeats (control.laws, sweep.laws). */
 inline std::vector<vpCaseLaw> readLawList(const Reader &R, const YAML::Node &n, const std::string &path)
 {
