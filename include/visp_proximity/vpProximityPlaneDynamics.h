@@ -32,10 +32,8 @@
   The lateral position and the rotation about the normal only matter for the board's edges and
   for the reading FIXED_IN_BASE of theta.
 
-  Speed (Release -O3, CPU time on one core of the 2-core development machine, theta = 27 deg,
-  ROTATED_TRUE, from the paper's initial distance): one step about 0.25 us (both arrays, both
-  laws) with trackStability off, 0.8-1.5 us with it on (the eigenvalues of M by Eigen's
-  EigenSolver dominate); one 10 s simulate() (1001 steps) 0.25-0.28 ms off, 0.8-1.5 ms on.
+  A step allocates nothing on the heap; with trackStability on, it also computes the eigenvalues
+  of M (Eigen's EigenSolver), which dominates its cost (timings: docs/benchmarks.md).
 
   \code
   vpProximityPlaneDynamicsSettings s(trueArray, estArray);

@@ -65,7 +65,9 @@ public:
                                //!< eigenvalue iteration did not converge: spectrum NaN)
     BAD_DIMENSION              //!< readings not of size N, normals not of size 3
   };
-  /*! The name of \p s ("OK", "TRUE_SINGULAR", ...), for messages and logs. */
+  /*! A description of \p s for messages and logs: "ok" for OK, otherwise a lower-case sentence
+      naming what failed (e.g. TRUE_SINGULAR: "true interaction matrix singular (|l| of eq. (21)
+      below kMinRelativeL * l_scale)"); "unknown status" for a value outside the enum. */
   static const char *toString(Status s);
 
   /*! The closed loop of the law in use at one instant, without heap allocation and without

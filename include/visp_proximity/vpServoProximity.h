@@ -17,9 +17,6 @@
 
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/vpProximityTypes.h>
-// Not needed by this header (it uses vpProximityTypes.h only). Kept while src/casestudy/vpClosedLoop.cpp
-// still calls the kernel through this include; remove the line once it calls vpProximityStability::evaluate.
-#include <visp_proximity/vpProximityTypes.h>
 
 /*!
   \class vpServoProximity
@@ -60,7 +57,9 @@
   computeJointControlLaw() and the secondary tasks do not allocate once their outputs have size n.
 
   \code
-  task.set_eJe(robot.get_eJe());                         // each step; 6xn
+  vpMatrix eJe;
+  robot.get_eJe(eJe);                                    // each step, through vpRobot &: 6xn
+  task.set_eJe(eJe);
   vpColVector qdot(n), q2(n);
   task.computeJointControlLaw(delta, nhat_T, qdot);      // primary task
   task.computeJointLimitAvoidance(q, qdot, qmin, qmax, q2);   // P-projected, ViSP's formulation

@@ -2,7 +2,7 @@
 /*!
   \file vpSceneRenderer.h
   \brief Headless (CPU, no display) renderer of a vpSceneSnapshot into an OpenCV image, plus a
-  video writer. Issue 6, point 1.
+  video writer.
 
   The scene is drawn with a perspective pinhole camera placed in the robot base frame F_0 and a
   painter's algorithm: every object is split into small primitives (capsule pieces, board grid
