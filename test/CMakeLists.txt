@@ -21,7 +21,7 @@ add_subdirectory(sim)
 add_subdirectory(casestudy)
 # The SPDX line of the LICENSE in every source file (issue 19).
 add_test(NAME spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_spdx.sh ${PROJECT_SOURCE_DIR})
-# scripts/update_schema_docs.sh regenerates the schema-generated texts (README tables, fuzz
+# scripts/update_schema_docs.sh regenerates the schema-generated texts (docs/configuration.md tables, fuzz
 # dictionary, paper.yaml's key comments) on a copy: unchanged when current, rewritten when stale.
 # vpprox_domain end to end on a small domain file, its maps and its first refusals.
 add_test(NAME domain_smoke COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_domain_smoke.sh $<TARGET_FILE:vpprox_domain>

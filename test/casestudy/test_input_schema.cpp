@@ -365,14 +365,25 @@ TEST(InputSchemaCli, BadInputFilesExit2AndWriteNothing)
 
 // ---- generated documentation ----------------------------------------------------------------
 
-// The README's reference tables and the fuzz dictionary are generated from the schemas
-// (vpprox_case --print-schema config|panda|dict); the committed text must be the generated one.
-TEST(InputSchemaDocs, ReadmeTablesAndFuzzDictionaryAreTheGeneratedOnes)
+// The reference tables of docs/configuration.md and the fuzz dictionary are generated from the
+// schemas (vpprox_case --print-schema config|panda|sweep|dict); the committed text must be the
+// generated one. vpSchemaUpdateReadme replaces the text between a table's markers in any file.
+TEST(InputSchemaDocs, ReferenceTablesAndFuzzDictionaryAreTheGeneratedOnes)
 {
+  const std::string doc = readBytes(std::string(VPPROX_SOURCE_DIR) + "/docs/configuration.md");
+  for (const char *which : {"config", "panda", "sweep"}) {
+    EXPECT_TRUE(contains(doc, std::string("<!-- schema:") + which + " begin -->\n")) << which;
+    EXPECT_EQ(vpSchemaUpdateReadme(doc, which), doc)
+        << "docs/configuration.md's " << which
+        << " table differs from the schema: regenerate it with scripts/update_schema_docs.sh";
+  }
+  // A stale table is seen (and rewritten to the generated one).
+  const std::string stale = edited(doc, "| `control.lambda` | number | in (0, 1000]", "| `control.lambda` | number | in (0, 10]");
+  EXPECT_NE(vpSchemaUpdateReadme(stale, "config"), stale);
+  EXPECT_EQ(vpSchemaUpdateReadme(stale, "config"), doc);
+  // The README no longer holds the tables (one copy of each).
   const std::string readme = readBytes(std::string(VPPROX_SOURCE_DIR) + "/README.md");
-  for (const char *which : {"config", "panda", "sweep"})
-    EXPECT_EQ(vpSchemaUpdateReadme(readme, which), readme)
-        << "README.md's " << which << " table differs from the schema: regenerate it with scripts/update_schema_docs.sh";
+  EXPECT_FALSE(contains(readme, "<!-- schema:")) << "README.md: the generated tables live in docs/configuration.md";
   EXPECT_EQ(readBytes(std::string(VPPROX_SOURCE_DIR) + "/test/fuzz/config.dict"), vpSchemaFuzzDictionary())
       << "regenerate: scripts/update_schema_docs.sh";
   // Every entry is documented.

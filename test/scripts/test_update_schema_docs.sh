@@ -8,22 +8,22 @@ root="$1"
 build="$2"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$tmp/config" "$tmp/test/fuzz"
-cp "$root/README.md" "$tmp/"
+mkdir -p "$tmp/config" "$tmp/test/fuzz" "$tmp/docs"
+cp "$root/docs/configuration.md" "$tmp/docs/"
 cp "$root/config/paper.yaml" "$tmp/config/"
 cp "$root/test/fuzz/config.dict" "$tmp/test/fuzz/"
 "$root/scripts/update_schema_docs.sh" "$build" "$tmp" > /dev/null
-cmp "$tmp/README.md" "$root/README.md"
+cmp "$tmp/docs/configuration.md" "$root/docs/configuration.md"
 cmp "$tmp/config/paper.yaml" "$root/config/paper.yaml"
 cmp "$tmp/test/fuzz/config.dict" "$root/test/fuzz/config.dict"
-# Stale: a range in the README's sweep table and one in paper.yaml's control block.
-sed -i 's/| `sweep.case` | integer | an integer in \[1, 1000\]/| `sweep.case` | integer | an integer in [1, 9]/' "$tmp/README.md"
+# Stale: a range in docs/configuration.md's sweep table and one in paper.yaml's control block.
+sed -i 's/| `sweep.case` | integer | an integer in \[1, 1000\]/| `sweep.case` | integer | an integer in [1, 9]/' "$tmp/docs/configuration.md"
 sed -i 's/^#   lambda: number, in (0, 1000\]/#   lambda: number, in (0, 10]/' "$tmp/config/paper.yaml"
-if cmp -s "$tmp/README.md" "$root/README.md" || cmp -s "$tmp/config/paper.yaml" "$root/config/paper.yaml"; then
+if cmp -s "$tmp/docs/configuration.md" "$root/docs/configuration.md" || cmp -s "$tmp/config/paper.yaml" "$root/config/paper.yaml"; then
   echo "test setup: the stale edits did not apply" >&2
   exit 1
 fi
 "$root/scripts/update_schema_docs.sh" "$build" "$tmp" > /dev/null
-cmp "$tmp/README.md" "$root/README.md"
+cmp "$tmp/docs/configuration.md" "$root/docs/configuration.md"
 cmp "$tmp/config/paper.yaml" "$root/config/paper.yaml"
 echo "update_schema_docs: ok"
