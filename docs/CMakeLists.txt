@@ -1,9 +1,38 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-# API documentation of the installed headers (include/visp_proximity, without detail/: the kernels
-# behind the classes are not a public API) with Doxygen from Debian's `doxygen` package:
+# The documentation: the markdown reference (README.md, docs/*.md), installed with the package, its
+# checks, and the API documentation of the installed headers (include/visp_proximity, without the
+# private kernels) with Doxygen from Debian's `doxygen` package:
 #   cmake --build build --target doc        -> build/docs/html/index.html
 # Every warning is an error (WARN_AS_ERROR = FAIL_ON_WARNINGS: all warnings listed, then exit 1) and
 # an undocumented public class or function is a warning; the ctest `doc_warnings` runs the same.
+
+# The reference pages (every docs/*.md, linked from the README: ctest docs_links), beside LICENSE and
+# README.md (the top-level CMakeLists.txt), so that the README's links hold in the installed tree.
+file(GLOB _vpprox_pages CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.md")
+install(FILES ${_vpprox_pages} DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity/docs)
+# The shipped results the pages link to: summaries, certificates and figures (PNG; the PDFs and the
+# sampled domain.csv stay in the repository).
+install(DIRECTORY sweeps domains DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity/docs
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.yaml")
+# The getting-started code (README, the API main page) as an installed example, with the
+# examples' own CMakeLists.txt: a user builds share/visp_proximity/examples as a project.
+install(FILES examples/getting_started.cpp examples/CMakeLists.txt DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/examples)
+
+if(VPPROX_BUILD_TESTS)
+  # The getting-started code compiles against the libraries and converges on the paper's case I.
+  add_executable(docs_getting_started examples/getting_started.cpp)
+  target_link_libraries(docs_getting_started PRIVATE proximity sim)
+  vpprox_set_warnings(docs_getting_started)
+  add_test(NAME docs_getting_started COMMAND docs_getting_started)
+  set_tests_properties(docs_getting_started PROPERTIES TIMEOUT 120)
+  # Every relative link of README.md and docs/*.md resolves, every page is linked from the README,
+  # and the README's C++ is the compiled getting-started code.
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME docs_links COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_docs_links.py
+                                     ${PROJECT_SOURCE_DIR})
+  endif()
+endif()
+
 find_package(Doxygen QUIET)
 if(NOT DOXYGEN_FOUND)
   message(STATUS "doxygen not found: no `doc` target (apt-get install doxygen)")

@@ -3,7 +3,7 @@
 # build of the sources) into its own temporary prefix and uses it; see install_and_consume.cmake.
 #   install_and_consume    find_package(visp_proximity), no components: consumer + installed example
 #   install_proximity_only COMPONENTS proximity with OpenCV and yaml-cpp disabled
-#   install_pkgconfig      pkg-config --cflags --libs visp_proximity
+#   install_pkgconfig      pkg-config --cflags --libs visp_proximity; --static --libs visp_proximity_sim
 #   install_tools          the installed vpprox_case from another folder, after moving the prefix
 #   install_shared         BUILD_SHARED_LIBS=ON (the libraries only), SONAME, consumer against it
 #   package_deb            cpack -G DEB, the .deb's file list

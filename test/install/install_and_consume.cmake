@@ -4,7 +4,8 @@
 #   all        find_package(visp_proximity) with no components: the consumer and the installed example
 #   proximity  COMPONENTS proximity with OpenCV and yaml-cpp disabled (ViSP + Eigen only); sim
 #              refused there when required, reported missing when optional
-#   pkgconfig  a program compiled with `pkg-config --cflags --libs visp_proximity` alone
+#   pkgconfig  a program compiled with `pkg-config --cflags --libs visp_proximity` alone, and the
+#              consumer with `pkg-config --cflags --static --libs visp_proximity_sim`
 #   shared     SOURCE_DIR built with BUILD_SHARED_LIBS=ON (the two libraries only), installed; the
 #              consumer and the example against it, the sim component without yaml-cpp
 #   tools      the installed vpprox_case, run from another directory after moving the prefix, finds
@@ -78,6 +79,16 @@ if(MODE STREQUAL "all" OR MODE STREQUAL "shared")
   # The installed example, built out of the tree: converges on case I (exit code 0).
   run("${WORK_DIR}/consumer-build/servo_on_robot" --csv "${WORK_DIR}/servo_on_robot.csv")
   message(STATUS "servo_on_robot output:\n${last_output}")
+  if(MODE STREQUAL "all")
+    # The installed examples as a project of their own (their installed CMakeLists.txt), as
+    # docs/installing.md says; getting_started converges on case I (exit code 0).
+    run(${CMAKE_COMMAND} -S "${prefix}/share/visp_proximity/examples" -B "${WORK_DIR}/examples-build"
+        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${san_flags} ${launcher})
+    run(${CMAKE_COMMAND} --build "${WORK_DIR}/examples-build" -j 2)
+    run("${WORK_DIR}/examples-build/getting_started")
+    message(STATUS "getting_started output:\n${last_output}")
+    expect_output("on the simulated Panda" "getting_started")
+  endif()
 elseif(MODE STREQUAL "proximity")
   run(${CMAKE_COMMAND} -S "${CONSUMER_PROXIMITY_SRC}" -B "${WORK_DIR}/consumer-build"
       -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${san_flags} ${launcher}
@@ -125,6 +136,19 @@ elseif(MODE STREQUAL "pkgconfig")
   message(STATUS "consumer (pkg-config) output:\n${last_output}")
   expect_output("consumer_proximity: ok" "consumer (pkg-config)")
   run(pkg-config --exists --print-errors visp_proximity_sim)
+  # The simulator as docs/installing.md says: the libraries are static by default, so its private
+  # dependencies (Bullet, yaml-cpp) are linked too, with --static.
+  run(pkg-config --cflags --static --libs visp_proximity_sim)
+  string(STRIP "${last_output}" simflags)
+  message(STATUS "pkg-config --cflags --static --libs visp_proximity_sim: ${simflags}")
+  separate_arguments(simflags UNIX_COMMAND "${simflags}")
+  run(${CXX} ${cxxflags} "-DPANDA_MODEL=\"${prefix}/share/visp_proximity/data/panda.yaml\""
+      "${CONSUMER_SRC}/main.cpp" -o "${WORK_DIR}/consumer_sim_pc" ${simflags})
+  set(ENV{VISP_PROXIMITY_DATA_DIR} "${prefix}/share/visp_proximity/data")  # no CMake package to tell it here
+  run("${WORK_DIR}/consumer_sim_pc")
+  unset(ENV{VISP_PROXIMITY_DATA_DIR})
+  message(STATUS "consumer (pkg-config, sim) output:\n${last_output}")
+  expect_output("consumer: ok" "consumer (pkg-config, sim)")
 elseif(MODE STREQUAL "tools")
   # The installed files alone must make the run: the installed paper.yaml points its model file to
   # a copy that exists only in the installed data folder; the prefix is moved after installation.
@@ -142,7 +166,10 @@ elseif(MODE STREQUAL "tools")
   file(MAKE_DIRECTORY "${WORK_DIR}/elsewhere")
   foreach(f bin/vpprox_case bin/vpprox_stability_map bin/vpprox_sweep share/visp_proximity/scripts/plot_results.py
             share/visp_proximity/scripts/plot_sweep.py share/visp_proximity/scripts/make_report.py
-            share/visp_proximity/config/sweeps/theta.yaml share/visp_proximity/examples/servo_on_robot.cpp)
+            share/visp_proximity/config/sweeps/theta.yaml share/visp_proximity/examples/servo_on_robot.cpp
+            share/visp_proximity/examples/getting_started.cpp share/visp_proximity/examples/CMakeLists.txt
+            share/doc/visp_proximity/README.md share/doc/visp_proximity/docs/cli.md
+            share/doc/visp_proximity/docs/configuration.md share/doc/visp_proximity/docs/sweeps/theta.md)
     if(NOT EXISTS "${prefix}/${f}")
       message(FATAL_ERROR "not installed: ${f}")
     endif()
@@ -201,6 +228,7 @@ elseif(MODE STREQUAL "deb")
             usr/bin/vpprox_case usr/bin/vpprox_stability_map usr/bin/vpprox_sweep
             usr/share/visp_proximity/config/paper.yaml usr/share/visp_proximity/config/sweeps/theta.yaml
             usr/share/visp_proximity/data/panda.yaml usr/share/visp_proximity/examples/servo_on_robot.cpp
+            usr/share/visp_proximity/examples/CMakeLists.txt usr/share/doc/visp_proximity/docs/configuration.md
             usr/share/visp_proximity/scripts/plot_results.py usr/share/visp_proximity/scripts/plot_sweep.py
             usr/share/visp_proximity/scripts/make_report.py usr/share/doc/visp_proximity/LICENSE
             usr/share/doc/visp_proximity/copyright)
