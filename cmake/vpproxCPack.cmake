@@ -19,6 +19,7 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 # simulator library also needs Bullet and yaml-cpp at link time; the tools read YAML with yaml-cpp.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libvisp-dev (>= 3.5), libeigen3-dev (>= 3.3), libopencv-dev, libbullet-dev, libbullet-extras-dev, libyaml-cpp-dev, pkg-config")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-matplotlib, python3-numpy, openmpi-bin")
+# libjs-mathjax: the formulas of the API documentation (share/doc/visp_proximity/html) when it was built.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-matplotlib, python3-numpy, openmpi-bin, libjs-mathjax")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)   # dpkg-shlibdeps adds the tools' shared-library packages
 include(CPack)

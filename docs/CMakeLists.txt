@@ -2,9 +2,10 @@
 # The documentation: the markdown reference (README.md, docs/*.md), installed with the package, its
 # checks, and the API documentation of the installed headers (include/visp_proximity, without the
 # private kernels) with Doxygen from Debian's `doxygen` package:
-#   cmake --build build --target doc        -> build/docs/html/index.html
+#   cmake --build build --target doc        -> build/docs/html/index.html (installed when built)
 # Every warning is an error (WARN_AS_ERROR = FAIL_ON_WARNINGS: all warnings listed, then exit 1) and
 # an undocumented public class or function is a warning; the ctest `doc_warnings` runs the same.
+# Formulas are rendered by MathJax from Debian's libjs-mathjax (offline, no CDN).
 
 # The reference pages (every docs/*.md, linked from the README: ctest docs_links), beside LICENSE and
 # README.md (the top-level CMakeLists.txt), so that the README's links hold in the installed tree.
@@ -38,6 +39,11 @@ if(NOT DOXYGEN_FOUND)
   message(STATUS "doxygen not found: no `doc` target (apt-get install doxygen)")
   return()
 endif()
+set(VPPROX_MATHJAX_DIR /usr/share/javascript/mathjax CACHE PATH "MathJax 2 (Debian's libjs-mathjax) for the API documentation")
+if(NOT EXISTS "${VPPROX_MATHJAX_DIR}/MathJax.js")
+  message(STATUS "MathJax not found in ${VPPROX_MATHJAX_DIR}: no `doc` target (apt-get install libjs-mathjax)")
+  return()
+endif()
 # The main page: docs/mainpage.md.in with the equation map of docs/equations.md (everything after its
 # title), so that the two never differ. Class names lose their code quotes there, so that Doxygen
 # links them.
@@ -59,6 +65,9 @@ add_custom_target(doc
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
   COMMENT "Doxygen: API documentation in ${CMAKE_CURRENT_BINARY_DIR}/html (warnings are errors)"
   VERBATIM)
+# The HTML, when `doc` was built before `cmake --install` (CI builds it; the Debian package then
+# holds it): share/doc/visp_proximity/html.
+install(DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/html" DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity OPTIONAL)
 if(VPPROX_BUILD_TESTS)
   add_test(NAME doc_warnings COMMAND "${DOXYGEN_EXECUTABLE}" "${CMAKE_CURRENT_BINARY_DIR}/Doxyfile"
            WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")

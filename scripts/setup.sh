@@ -13,7 +13,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
-  doxygen dpkg-dev file
+  doxygen libjs-mathjax dpkg-dev file
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -11,8 +11,8 @@
 
 /*!
   \class vpFeatureProximityArray
-  \brief s = C delta (3 features), interaction matrix L_e of eq. (7)/(10) at the stored readings
-  and normal. Works with ViSP's own vpServo:
+  \brief The 3 features s = C delta of an array, with the interaction matrix L_e of eq. (7)/(10)
+  at the stored readings and normal. Works with ViSP's own vpServo:
 
   \code
   vpFeatureProximityArray s(array), s_star(array);

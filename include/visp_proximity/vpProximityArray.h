@@ -34,7 +34,11 @@ struct vpRingExtrinsics {
   matrix L_e = C [L_Si(E)] = [beta_i n_T^T, (m_beta_i x n_T)^T] (eq. (7), (10), (11)), 3x6, for
   the velocity of F_E expressed in F_E. Eq. (7)-(11) hold for any sensor layout: the ring form of
   m_Si in eq. (8) is the special case S_i = (r cos a, r sin a, d), n_Si = (cos a, sin a, 0) of
-  m_Si = S_i + delta_i n_Si.
+  m_Si = S_i + delta_i n_Si. In the paper's notation:
+  \f[ \mathbf{e} = \mathbf{C}\,(\boldsymbol{\delta} - \boldsymbol{\delta}^*), \qquad
+      \mathbf{L}_e = \mathbf{C} \begin{bmatrix} \mathbf{L}_{S_1}(E) \\ \vdots \\ \mathbf{L}_{S_N}(E) \end{bmatrix}
+      = \begin{bmatrix} \beta_i\, \mathbf{n}_T^\top & (\mathbf{m}_{\beta_i} \times \mathbf{n}_T)^\top \end{bmatrix}_{i = 1, 2, 3},
+      \qquad \dot{\mathbf{e}} = \mathbf{L}_e\, \mathbf{v}. \f]
 
   Validation (every constructor; the exception names the sensor, the value and the rule):
   - 3 <= N <= kMaxSensors (badDimension); C 3xN, finite, rank 3 (badCombination);

@@ -48,6 +48,15 @@ struct vpStabilityResult {
   \class vpProximityStability
   \brief Closed-loop matrices and their Gershgorin analysis. All functions throw
   vpProximityException on degenerate models (as vpServoProximity).
+
+  The closed loop is \f$\dot{\mathbf{e}} = -\lambda \mathbf{M} \mathbf{e}\f$ with
+  \f[ \mathbf{M}_p = \mathbf{L}_e \widehat{\mathbf{P}} \widehat{\mathbf{L}}_e^{-} \ \text{(classical, eq. (28))},
+      \qquad \mathbf{M}_n = \mathbf{L}_e \widehat{\mathbf{L}}_e^{-} \ \text{(new, eq. (29))}, \f]
+  \f$\mathbf{L}_e\f$ the true interaction matrix and the hats the estimated model. It is stable
+  when the symmetric part \f$\mathbf{M}_s = (\mathbf{M} + \mathbf{M}^\top)/2\f$ is positive
+  definite (eq. (16)), which Gershgorin's theorem guarantees when
+  \f[ \min_i \left( O_i - \rho_i \right) > 0, \qquad O_i = (\mathbf{M}_s)_{ii}, \quad
+      \rho_i = \sum_{j \neq i} |(\mathbf{M}_s)_{ij}| \qquad \text{(eq. (17)-(18))}. \f]
 */
 class vpProximityStability
 {

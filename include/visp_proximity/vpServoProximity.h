@@ -20,10 +20,16 @@
 
 /*!
   \class vpServoProximity
-  \brief v = -lambda L^+ e (classical, eq. (12)) or v = -lambda L^- e (new, eq. (19)-(20)), and
-  their joint-space counterparts.
+  \brief The task of the classical law v = -lambda L^+ e (eq. (12)) or of the new law
+  v = -lambda L^- e (eq. (19)-(20)), and their joint-space counterparts.
 
-  The pseudo-inverse is computed in closed form, L^+ = P L^- (eq. (19)-(21)), not by SVD.
+  The two laws, for the twist \f$\mathbf{v} = (\boldsymbol{\upsilon}, \boldsymbol{\omega})\f$ of
+  F_E expressed in F_E:
+  \f[ \mathbf{v} = -\lambda\, \widehat{\mathbf{L}}_e^{+}\, \mathbf{e} \quad \text{(classical, eq. (12))},
+      \qquad \mathbf{v} = -\lambda\, \widehat{\mathbf{L}}_e^{-}\, \mathbf{e} \quad \text{(new, eq. (19)-(20))}, \f]
+  with \f$\mathbf{e} = \mathbf{C}(\boldsymbol{\delta} - \boldsymbol{\delta}^*)\f$ and the interaction
+  matrix \f$\widehat{\mathbf{L}}_e\f$ of the estimated model. The pseudo-inverse is computed in
+  closed form, \f$\mathbf{L}^{+} = \mathbf{P}\,\mathbf{L}^{-}\f$ (eq. (19)-(21)), not by SVD.
   computeControlLaw() does not allocate on the heap once \p v has size 6.
 
   \code

@@ -16,7 +16,12 @@
   \brief A proximity sensor that measures the distance delta along its axis.
 
   The sensor has its origin S and unit axis n_S expressed in the end-effector frame F_E. It sees
-  the point T = S + delta n_S of a plane whose unit normal n_T points toward the sensor.
+  the point T = S + delta n_S of a plane whose unit normal n_T points toward the sensor. Its
+  interaction matrix relates the reading to the velocity v_S of the sensor point S (frame axes
+  parallel to F_E), \f$\dot{\delta} = \mathbf{L}_S \mathbf{v}_S\f$ (eq. (1)-(4)):
+  \f[ \mathbf{L}_S = \begin{bmatrix} \mathbf{u}^\top & \mathbf{H}(S)^\top \end{bmatrix}, \qquad
+      \mathbf{u} = -\frac{\mathbf{n}_T}{\mathbf{n}_T \cdot \mathbf{n}_S}, \qquad
+      \mathbf{H}(S) = \delta\, \mathbf{n}_S \times \mathbf{u}. \f]
 
   Conventions used throughout the library:
   - a plane in F_E is a vpPlane (A,B,C,D) with (A,B,C) = n_T, unit, pointing toward the sensors,
