@@ -18,6 +18,8 @@ install(DIRECTORY sweeps domains DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_p
 # The getting-started code (README, the API main page) as an installed example, with the
 # examples' own CMakeLists.txt: a user builds share/visp_proximity/examples as a project.
 install(FILES examples/getting_started.cpp examples/CMakeLists.txt DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/examples)
+# ... and beside the pages, where the README links it.
+install(FILES examples/getting_started.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity/docs/examples)
 
 if(VPPROX_BUILD_TESTS)
   # The getting-started code compiles against the libraries and converges on the paper's case I.

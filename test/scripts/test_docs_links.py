@@ -83,7 +83,10 @@ def main():
     for page in pages[1:]:
         if page.resolve() not in linked_from_readme:
             problems.append(f'{page.relative_to(root)}: not linked from README.md')
-    example = (root / 'docs/examples/getting_started.cpp').read_text(encoding='utf-8')
+    example_file = root / 'docs/examples/getting_started.cpp'
+    if not example_file.is_file():
+        problems.append(f'{example_file.relative_to(root)}: missing (the README\'s C++ is checked against it)')
+    example = example_file.read_text(encoding='utf-8') if example_file.is_file() else ''
     example_lines = {l.strip() for l in example.splitlines()}
     block, start = None, 0
     for no, line in enumerate(readme.read_text(encoding='utf-8').splitlines(), 1):
