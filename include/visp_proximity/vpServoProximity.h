@@ -17,16 +17,19 @@
 
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/vpProximityTypes.h>
-// Not needed by this header (it uses vpProximityTypes.h only). Kept while src/casestudy/vpClosedLoop.cpp
-// still calls the kernel through this include; remove the line once it calls vpProximityStability::evaluate.
-#include <visp_proximity/vpProximityTypes.h>
 
 /*!
   \class vpServoProximity
-  \brief v = -lambda L^+ e (classical, eq. (12)) or v = -lambda L^- e (new, eq. (19)-(20)), and
-  their joint-space counterparts.
+  \brief The task of the classical law v = -lambda L^+ e (eq. (12)) or of the new law
+  v = -lambda L^- e (eq. (19)-(20)), and their joint-space counterparts.
 
-  The pseudo-inverse is computed in closed form, L^+ = P L^- (eq. (19)-(21)), not by SVD.
+  The two laws, for the twist \f$\mathbf{v} = (\boldsymbol{\upsilon}, \boldsymbol{\omega})\f$ of
+  F_E expressed in F_E:
+  \f[ \mathbf{v} = -\lambda\, \widehat{\mathbf{L}}_e^{+}\, \mathbf{e} \quad \text{(classical, eq. (12))},
+      \qquad \mathbf{v} = -\lambda\, \widehat{\mathbf{L}}_e^{-}\, \mathbf{e} \quad \text{(new, eq. (19)-(20))}, \f]
+  with \f$\mathbf{e} = \mathbf{C}(\boldsymbol{\delta} - \boldsymbol{\delta}^*)\f$ and the interaction
+  matrix \f$\widehat{\mathbf{L}}_e\f$ of the estimated model. The pseudo-inverse is computed in
+  closed form, \f$\mathbf{L}^{+} = \mathbf{P}\,\mathbf{L}^{-}\f$ (eq. (19)-(21)), not by SVD.
   computeControlLaw() does not allocate on the heap once \p v has size 6.
 
   \code
@@ -60,7 +63,9 @@
   computeJointControlLaw() and the secondary tasks do not allocate once their outputs have size n.
 
   \code
-  task.set_eJe(robot.get_eJe());                         // each step; 6xn
+  vpMatrix eJe;
+  robot.get_eJe(eJe);                                    // each step, through vpRobot &: 6xn
+  task.set_eJe(eJe);
   vpColVector qdot(n), q2(n);
   task.computeJointControlLaw(delta, nhat_T, qdot);      // primary task
   task.computeJointLimitAvoidance(q, qdot, qmin, qmax, q2);   // P-projected, ViSP's formulation
