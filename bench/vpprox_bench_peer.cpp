@@ -80,6 +80,7 @@ BENCHMARK(BM_ArmStep_BulletBare)->Unit(benchmark::kMicrosecond);
 void BM_ArmStep_BulletSim(benchmark::State &state)
 {
   vpRobotPandaSim robot(scene().model(), scene().robotParams());
+  robot.setSamplingTime(0.0);  // stepped by hand
   robot.set_flMe(scene().flMe());
   robot.setPosition(scene().initialJoints());
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
@@ -109,6 +110,7 @@ BENCHMARK(BM_ArmStep_MuJoCo)->Unit(benchmark::kMicrosecond);
 void BM_SensorStep_BulletSim(benchmark::State &state)
 {
   vpRobotPandaSim robot(scene().model(), scene().robotParams());
+  robot.setSamplingTime(0.0);  // stepped by hand
   robot.set_flMe(scene().flMe());
   robot.setTarget(scene().fMt(), scene().targetWidth(), scene().targetHeight());
   robot.setPosition(scene().initialJoints());

@@ -86,6 +86,7 @@ struct Scene {
   {
     robot.set_flMe(vpHomogeneousMatrix(vpTranslationVector(0.0, 0.0, 0.05),
                                        vpRotationMatrix(vpRxyzVector(vpMath::rad(-90.0), 0.0, 0.0))));
+    robot.setSamplingTime(0.0);  // stepped by hand: one physics step per robot.step()
     robot.setPosition(q0());
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     vpRotationMatrix eRt;  // columns x_t = x_E, y_t = -z_E, z_t = y_E (the board faces the array)
@@ -568,6 +569,7 @@ bool vpproxBenchSimCheck()
     p.solver = mlcp ? vpSimSolver::MLCP_Dantzig : vpSimSolver::PGS;
     p.solverIterations = mlcp ? 50 : it;
     vpRobotPandaSim robot(model(), p);
+    robot.setSamplingTime(0.0);  // stepped by hand
     robot.setPosition(q);
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     vpColVector qd(7), qr(7), vr(7);

@@ -41,12 +41,11 @@ namespace
 {
 using ReadSensors = std::function<bool(vpColVector &delta)>;
 
-/*! The servo loop on any ViSP robot in velocity control: \p arrayFrame is the frame of the proximity
-    array (END_EFFECTOR_FRAME when the array is the robot's end effector, TOOL_FRAME when it is
-    mounted with set_eMc). \p pace: wait for the period (a real robot; the simulator advances its
-    own time by one period at each setVelocity()). \return the norm of the mean e over the last second. */
-double servo(vpRobot &robot, vpRobot::vpControlFrameType arrayFrame, const ReadSensors &readSensors, double period,
-             double duration, bool pace, std::ostream &csv)
+/*! The servo loop on any ViSP robot in velocity control, the proximity array mounted as its tool
+    (set_eMc): the twist is the tool frame's, TOOL_FRAME. \p pace: wait for the period (a real
+    robot; the simulator advances its own time by its sampling time at each setVelocity()).
+    \return the norm of the mean e over the last second. */
+double servo(vpRobot &robot, const ReadSensors &readSensors, double period, double duration, bool pace, std::ostream &csv)
 {
   const vpProximityArray array = vpProximityArray::paperRedundant();   // Table I, C of eq. (9)
   vpServoProximity task(array);
@@ -72,7 +71,7 @@ double servo(vpRobot &robot, vpRobot::vpControlFrameType arrayFrame, const ReadS
       robot.setRobotState(vpRobot::STATE_STOP);
       return HUGE_VAL;
     }
-    robot.setVelocity(arrayFrame, v);
+    robot.setVelocity(vpRobot::TOOL_FRAME, v);
     const vpColVector e = task.getError();
     if (k >= steps - last) eMean += e / last;
     csv << k * period;
@@ -109,13 +108,14 @@ int main(int argc, char **argv)
   const vpPandaPaperScene scene;  // mount, board, initial pose: config/paper.yaml's numbers
   double e = HUGE_VAL;
   if (franka.empty()) {
-    // The simulated Panda: the array as its end effector, the board in front, 1 ms physics.
+    // The simulated Panda: the array as its tool (as on the real robot below), the board in
+    // front, 1 ms physics; each setVelocity() advances it by its default sampling time, 10 ms.
     vpRobotPandaSim sim(vpPandaModel::loadDefault());
-    scene.setUp(sim);
-    sim.setSamplingTime(0.01);                                         // 100 Hz: 10 physics steps per setVelocity()
+    scene.setUp(sim, vpPandaPaperScene::Mount::Tool);                  // set_eMc(mount), the board, the initial joints
     vpSimProximitySensorsParams sp;                                    // 5 mm uniform noise, seed 1
     sp.samplingPeriod = 0.01;
     sp.searchLength = 2.0;
+    sp.mount = vpSimMountFrame::Tool;                                  // the rays leave the tool frame
     vpSimProximitySensors sensors(vpProximityArray::paperRedundant(), sp);
     const ReadSensors read = [&](vpColVector &delta) {
       const auto &scan = sensors.read(sim);
@@ -123,7 +123,7 @@ int main(int argc, char **argv)
       delta = *scan->measuredVector();
       return true;
     };
-    e = servo(sim, vpRobot::END_EFFECTOR_FRAME, read, 0.01, duration, false, csv);
+    e = servo(sim, read, 0.01, duration, false, csv);
   } else {
 #ifdef VISP_HAVE_FRANKA
     vpRobotFranka robot(franka);
@@ -132,7 +132,7 @@ int main(int argc, char **argv)
       std::cerr << "servo_on_robot: connect your range finders in readSensors()\n";
       return false;
     };
-    e = servo(robot, vpRobot::TOOL_FRAME, read, 0.01, duration, true, csv);
+    e = servo(robot, read, 0.01, duration, true, csv);
 #else
     std::cerr << "servo_on_robot: this ViSP has no libfranka (VISP_HAVE_FRANKA undefined): simulator only\n";
     return 2;

@@ -46,6 +46,7 @@ public:
     : vpCasePlant(trueArray, scene.sensorParams()), m_robot(scene.model(), scene.robotParams()),
       m_observer(std::move(onPhysicsStep)), m_zero(7, 0.0)
   {
+    m_robot.setSamplingTime(0.0);  // this plant steps itself, to update the sensors after every physics step
     m_robot.set_flMe(scene.flMe());
     m_robot.setTarget(scene.fMt(), scene.targetWidth(), scene.targetHeight());
     m_robot.setPosition(scene.initialJoints());  // IK of the initial pose, checked reachable by vpCaseScene

@@ -71,13 +71,18 @@ bool vpPandaPaperScene::initialJoints(const vpPandaModel &model, vpColVector &q)
   return model.inverseKinematics(m_flMe, m_fMe_initial, getQ0(), q);
 }
 
-void vpPandaPaperScene::setUp(vpRobotPandaSim &robot) const
+void vpPandaPaperScene::setUp(vpRobotPandaSim &robot, Mount mount) const
 {
   vpColVector q;
   if (!initialJoints(robot.getModel(), q))
     throw vpSimException(vpSimException::badState, "vpPandaPaperScene::setUp: the initial pose is not reachable within the "
                                                    "joint limits from q0 (inverse kinematics did not converge)");
-  robot.set_flMe(m_flMe);
+  if (mount == Mount::Tool) {
+    robot.set_flMe(vpHomogeneousMatrix());
+    robot.set_eMc(m_flMe);
+  } else {
+    robot.set_flMe(m_flMe);  // eMc is left as it is
+  }
   robot.setTarget(m_board);
   robot.setPosition(q);
 }

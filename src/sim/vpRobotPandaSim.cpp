@@ -129,6 +129,12 @@ private:
 // it whether or not they collide with the target (sensor rays, kRay, still never see the arm).
 constexpr int kValidationRay = 1 << 11;
 
+// setVelocity() calls in a row without a physics step after which a sampling time of 0 is taken
+// for a frozen loop (vpRobotPandaSim::setVelocity).
+constexpr unsigned int kFrozenCalls = 1000;
+// The default sampling time (s): the case study's control period, 100 Hz.
+constexpr double kDefaultSamplingTime = 0.01;
+
 void checkFinite(const vpColVector &v, unsigned size, const std::string &what)
 {
   if (v.size() != size)
@@ -170,8 +176,12 @@ struct vpRobotPandaSim::Impl {
   Eigen::Matrix3d flRe{Eigen::Matrix3d::Identity()};
   Eigen::Vector3d flTe{Eigen::Vector3d::Zero()};
   vpHomogeneousMatrix eMc;  // tool frame F_C in F_E
-  double samplingTime{0.0};         // s, the control period of setVelocity()
+  double samplingTime{0.0};         // s, the control period of setVelocity() (set in the constructor)
   unsigned int samplingSteps{0};    // physics steps per setVelocity()
+  // setVelocity() calls in a row with no physics step between them (sampling time 0): a loop that
+  // never advances the simulation is refused after kFrozenCalls of them.
+  unsigned long long stepsAtLastCommand{~0ULL};
+  unsigned int frozenCalls{0};
   vpColVector qDisplacementRef;     // joints at the previous getDisplacement()
   Vec7 lastTargets{Vec7::Zero()};
   unsigned long long steps{0};
@@ -369,6 +379,9 @@ vpRobotPandaSim::vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSi
   maxRotationVelocity = model.data().wMax;
   setPosition(vpPandaModel::getQNeutral());
   vpRobotPandaSim::init();
+  // As ViSP's simulators: each setVelocity() moves the robot by one sampling time. The multiple
+  // of dt nearest kDefaultSamplingTime (exactly 10 ms at the default 1 ms step), at least dt.
+  setSamplingTime(std::max(1.0, std::round(kDefaultSamplingTime / params.dt)) * params.dt);
 }
 
 void vpRobotPandaSim::init()
@@ -550,8 +563,22 @@ void vpRobotPandaSim::setVelocity(const vpRobot::vpControlFrameType frame, const
     throw vpSimException(vpSimException::badParameter, "vpRobotPandaSim::setVelocity: frame " + std::to_string(static_cast<int>(frame)) +
                                                            " not supported (JOINT_STATE, END_EFFECTOR_FRAME, TOOL_FRAME, REFERENCE_FRAME)");
   }
-  if (I.samplingSteps > 0)
+  if (I.samplingSteps > 0) {
     step(I.samplingSteps);
+    return;
+  }
+  // Sampling time 0: the caller steps. A loop that only sends velocities would never move.
+  const unsigned long long n = getStepCount();
+  I.frozenCalls = (n == I.stepsAtLastCommand) ? I.frozenCalls + 1 : 0;
+  I.stepsAtLastCommand = n;
+  if (I.frozenCalls >= kFrozenCalls) {
+    I.frozenCalls = 0;
+    throw vpSimException(vpSimException::badState,
+                         "vpRobotPandaSim::setVelocity: " + std::to_string(kFrozenCalls) +
+                             " calls in a row with no physics step between them: the sampling time is 0, so "
+                             "setVelocity() does not advance the simulation. Call setSamplingTime(T > 0) (each "
+                             "setVelocity() then moves the robot by T, as ViSP's simulators) or step() after each command");
+  }
 }
 
 double vpRobotPandaSim::getCommandScale() const { return m_impl->command.getCommandScale(); }
@@ -637,6 +664,37 @@ vpHomogeneousMatrix vpRobotPandaSim::get_fMe() const
   vpHomogeneousMatrix fMe;
   get_fMe(fMe);
   return fMe;
+}
+
+void vpRobotPandaSim::getMountPose(vpSimMountFrame frame, vpHomogeneousMatrix &fMx) const
+{
+  const Impl &I = *m_impl;
+  vpPandaPoses P;
+  I.currentPoses(P);
+  switch (frame) {
+  case vpSimMountFrame::Flange:
+    fillPose(P.R[8], P.t[8], fMx);
+    return;
+  case vpSimMountFrame::Tool: {
+    // fMc = fMfl flMe eMc, without temporaries (the sensors sample at every physics step).
+    fillPose(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMx);
+    double out[3][4];
+    for (unsigned r = 0; r < 3; ++r)
+      for (unsigned c = 0; c < 4; ++c) {
+        double acc = (c == 3) ? fMx[r][3] : 0.0;
+        for (unsigned k = 0; k < 3; ++k)
+          acc += fMx[r][k] * I.eMc[k][c];
+        out[r][c] = acc;
+      }
+    for (unsigned r = 0; r < 3; ++r)
+      for (unsigned c = 0; c < 4; ++c)
+        fMx[r][c] = out[r][c];
+    return;
+  }
+  case vpSimMountFrame::EndEffector:
+    break;
+  }
+  fillPose(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMx);
 }
 
 void vpRobotPandaSim::get_fMe(vpHomogeneousMatrix &fMe) const

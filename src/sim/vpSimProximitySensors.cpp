@@ -58,6 +58,11 @@ vpSimProximitySensors::vpSimProximitySensors(const vpProximityArray &trueArray, 
                          "vpSimProximitySensorsParams::maxRange = " + num(params.maxRange) + " m, must be finite and > 0");
   requireNonNegative(params.noiseAmplitude, "noiseAmplitude");
   requireNonNegative(params.samplingPeriod, "samplingPeriod");
+  if (params.mount != vpSimMountFrame::EndEffector && params.mount != vpSimMountFrame::Tool &&
+      params.mount != vpSimMountFrame::Flange)
+    throw vpSimException(vpSimException::badParameter, "vpSimProximitySensorsParams::mount = " +
+                                                           std::to_string(static_cast<int>(params.mount)) +
+                                                           ", allowed: EndEffector, Tool, Flange");
   requireNonNegative(params.latency, "latency");
   if (!(std::isfinite(params.searchLength) && params.searchLength > params.maxRange))
     throw vpSimException(vpSimException::badParameter, "vpSimProximitySensorsParams::searchLength = " + num(params.searchLength) +
@@ -71,8 +76,8 @@ vpSimProximitySensors::vpSimProximitySensors(const vpProximityArray &trueArray, 
 
 void vpSimProximitySensors::sample(const vpSimSensorPlatform &platform, vpSimProximityScan &scan, std::mt19937 *rng) const
 {
-  vpHomogeneousMatrix fMe;
-  platform.get_fMe(fMe);  // one matrix, no temporaries
+  vpHomogeneousMatrix fMe;  // the mount frame's pose (F_E by default)
+  platform.getMountPose(m_params.mount, fMe);
   scan.sampleTime = platform.getTime();
   scan.readings.resize(m_n);
   scan.fOrigins.resize(m_n);

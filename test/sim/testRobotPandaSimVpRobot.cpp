@@ -133,7 +133,9 @@ TEST(RobotPandaSimVpRobot, SamplingTimeIsPhysicsStepsPerSetVelocity)
     r->setPosition(someQ());
     r->setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   }
-  EXPECT_EQ(a.getSamplingTime(), 0.0);
+  EXPECT_EQ(a.getSamplingTime(), 0.01);  // the default: 10 ms, as ViSP's simulators move
+  b.setSamplingTime(0.0);                 // b is stepped by hand
+  a.setSamplingTime(0.0);
   const vpColVector v = sixVec(0.03, -0.02, 0.01, 0.1, -0.05, 0.08);
   a.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);  // T = 0: stores the command only
   EXPECT_EQ(a.getStepCount(), 0u);
@@ -217,4 +219,47 @@ TEST(RobotPandaSimVpRobot, DisplacementAndCartesianPositioning)
   EXPECT_EQ(robot.getRobotState(), vpRobot::STATE_POSITION_CONTROL);
   const vpHomogeneousMatrix far(5.0, 0.0, 0.0, 0.0, 0.0, 0.0);  // out of reach
   EXPECT_THROW(robot.setPosition(vpRobot::END_EFFECTOR_FRAME, vpColVector(vpPoseVector(far))), vpSimException);
+}
+
+// The default sampling time is the multiple of dt nearest 10 ms, at least dt.
+TEST(RobotPandaSimVpRobot, DefaultSamplingTimeIsTenMillisecondsInPhysicsSteps)
+{
+  vpRobotPandaSimParams p;
+  p.dt = 0.003;
+  EXPECT_NEAR(vpRobotPandaSim(panda(), p).getSamplingTime(), 0.009, 1e-15);
+  p.dt = 0.01;
+  EXPECT_NEAR(vpRobotPandaSim(panda(), p).getSamplingTime(), 0.01, 1e-15);
+  vpRobotPandaSim sim(panda());
+  sim.setPosition(someQ());
+  sim.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
+  vpRobot &robot = sim;  // a loop written against vpRobot alone moves
+  robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, sixVec(0.0, 0.0, 0.01, 0.0, 0.0, 0.0));
+  EXPECT_EQ(sim.getStepCount(), 10u);
+}
+
+// With a sampling time of 0, a loop that only sends velocities never moves: refused after 1000
+// calls with no physics step between them, with a message saying what to do; a step resets it.
+TEST(RobotPandaSimVpRobot, FrozenLoopWithZeroSamplingTimeIsRefused)
+{
+  vpRobotPandaSim sim(panda());
+  sim.setSamplingTime(0.0);
+  sim.setPosition(someQ());
+  sim.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
+  const vpColVector v = sixVec(0.0, 0.0, 0.01, 0.0, 0.0, 0.0);
+  for (int k = 0; k < 3000; ++k) {  // stepped after each command: never refused
+    sim.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);
+    sim.step();
+  }
+  int accepted = 0;
+  try {
+    for (int k = 0; k < 2000; ++k) {
+      sim.setVelocity(vpRobot::END_EFFECTOR_FRAME, v);
+      ++accepted;
+    }
+    FAIL() << "2000 setVelocity() with no step were accepted";
+  } catch (const vpSimException &ex) {
+    EXPECT_EQ(ex.getCode(), vpSimException::badState);
+    EXPECT_NE(std::string(ex.getMessage()).find("setSamplingTime"), std::string::npos) << ex.getMessage();
+  }
+  EXPECT_EQ(accepted, 1000);  // the first call after the last step, then 999 frozen ones: the 1000th frozen one throws
 }

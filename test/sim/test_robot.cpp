@@ -58,6 +58,7 @@ TrackingResult trackingError(vpSimSolver solver, int iterations, double seconds)
   p.solver = solver;
   p.solverIterations = iterations;
   vpRobotPandaSim robot(panda(), p);
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   const vpColVector q0 = vpPandaModel::getQNeutral();
   robot.setPosition(q0);
@@ -108,6 +109,7 @@ StepTrackingResult stepTrackingError(vpSimSolver solver, double ampFraction, int
   vpRobotPandaSimParams p;
   p.solver = solver;
   vpRobotPandaSim robot(panda(), p);
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.setPosition(vpPandaModel::getQNeutral());
   std::mt19937 rng(seed);
@@ -163,6 +165,7 @@ vpColVector measuredTwistE(const vpHomogeneousMatrix &M0, const vpHomogeneousMat
 TEST(RobotPandaSim, ModelKinematicsMatchBulletLinkPoses)
 {
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   std::mt19937 rng(11);
   double worst = 0.0;
@@ -259,6 +262,7 @@ TEST(RobotPandaSim, VelocityTrackingErrorMLCP)
 TEST(RobotPandaSim, JointPositionLimitIsEnforced)
 {
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   vpColVector q = vpPandaModel::getQNeutral();
   q[3] = panda().data().qMax[3] - 0.05;  // joint 4 near its upper limit (-0.0698)
@@ -312,6 +316,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
   // Aggressive commands (steps to qdot_max) with the real limits: |tau| <= tau_max always.
   {
     vpRobotPandaSim robot(panda());
+    robot.setSamplingTime(0.0);  // these tests step by hand
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     vpColVector qd(7);
     double ratio = 0.0;
@@ -337,6 +342,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
     d.tauMax[1] = 5.0;
     const vpPandaModel weak(d);
     vpRobotPandaSim robot(weak);
+    robot.setSamplingTime(0.0);  // these tests step by hand
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     // arm stretched forward: joint 2 carries the whole arm's weight (~40 Nm)
     const vpColVector q0(std::vector<double>{0.0, 1.0, 0.0, -0.5, 0.0, 1.5, 0.0});
@@ -358,6 +364,7 @@ TEST(RobotPandaSim, MotorTorquesStayWithinLimits)
 TEST(RobotPandaSim, CommandFramesAreConsistent)
 {
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(sampleFlMe());
   const double dt = robot.getParams().dt;
@@ -420,6 +427,7 @@ TEST(RobotPandaSim, CommandFramesAreConsistent)
 TEST(RobotPandaSim, SaturationScalesTheWholeCommand)
 {
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(sampleFlMe());
   // Cartesian: |v| = 3 m/s -> scaled by 1.7 / 3, direction kept (rotation scaled too).
@@ -465,6 +473,7 @@ TEST(RobotPandaSim, SaturationScalesTheWholeCommand)
 TEST(RobotPandaSim, SingularityUsesDampedLeastSquares)
 {
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   // Regular configuration: the pseudo-inverse solves J qdot = v exactly.
   robot.setVelocity(vpRobot::REFERENCE_FRAME, sixVec(0.05, 0.0, 0.0, 0.0, 0.0, 0.0));
@@ -492,6 +501,7 @@ TEST(RobotPandaSim, DeterministicAndBadInputRefused)
 {
   auto run = [] {
     vpRobotPandaSim robot(panda());
+    robot.setSamplingTime(0.0);  // these tests step by hand
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     robot.set_flMe(sampleFlMe());
     robot.setVelocity(vpRobot::END_EFFECTOR_FRAME, sixVec(0.05, -0.03, 0.02, 0.1, 0.05, -0.15));
@@ -504,6 +514,7 @@ TEST(RobotPandaSim, DeterministicAndBadInputRefused)
   for (unsigned i = 0; i < 7; ++i)
     EXPECT_EQ(a[i], b[i]);
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   EXPECT_NEAR(robot.getTime(), 0.0, 0.0);
   robot.step(7);
@@ -523,6 +534,7 @@ TEST(RobotPandaSim, DeterministicAndBadInputRefused)
 TEST(RobotPandaSim, TargetPlaneFollowsThePose)
 {
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   // 60 deg from the horizontal (vpSimBoard's convention): n = (-sin 60, 0, cos 60).
   const vpHomogeneousMatrix fMt = vpSimBoard::tiltedPose(vpTranslationVector(0.8, 0.0, 0.4), vpMath::rad(60));
@@ -557,6 +569,7 @@ TEST(RobotPandaSim, LimitConstraintHoldsASaggingJoint)
     vpRobotPandaSimParams p;
     p.solver = solver;
     vpRobotPandaSim robot(weak, p);
+    robot.setSamplingTime(0.0);  // these tests step by hand
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     const vpColVector q0(std::vector<double>{0.0, 1.5, 0.0, -0.5, 0.0, 1.5, 0.0});
     robot.setPosition(q0);
@@ -608,6 +621,7 @@ TEST(RobotPandaSim, ArmBoardContactIsOptional)
     p.robotTargetContact = contact;
     p.solver = st.solver;
     vpRobotPandaSim robot(panda(), p);
+    robot.setSamplingTime(0.0);  // these tests step by hand
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     // Horizontal 0.3 m x 0.3 m board 5 cm below the flange (neutral pose: the flange points down),
     // facing up; only the hand end of the arm (links 6 and 7) is above it.
@@ -657,6 +671,7 @@ TEST(RobotPandaSim, CartesianConversionMatchesTheDlsFormula)
   p.singularValueThreshold = 0.12;
   p.maxDamping = 0.08;
   vpRobotPandaSim robot(panda(), p);
+  robot.setSamplingTime(0.0);  // these tests step by hand
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

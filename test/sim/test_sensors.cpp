@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <visp_proximity/sim/vpPandaPaperScene.h>
 #include <visp_proximity/sim/vpRobotPandaSim.h>
 #include <visp_proximity/sim/vpSimException.h>
 #include <visp_proximity/sim/vpSimProximitySensors.h>
@@ -325,6 +326,7 @@ TEST(SimProximitySensors, NoiseIsUniformWithinAmplitudeAndSeeded)
 TEST(SimProximitySensors, SamplingPeriodAndLatency)
 {
   vpRobotPandaSim robot(panda());
+  robot.setSamplingTime(0.0);  // stepped by hand, the sensors updated after every physics step
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   robot.set_flMe(kFlMe);
   robot.setTarget(robot.get_fMe() * frameWithZ(vec3(0.1, 1, 0).normalize(), vec3(0, -0.4, 0)), 2.0, 2.0);
@@ -512,4 +514,79 @@ TEST(SimProximitySensors, ReadingsFollowTheInteractionMatrixKinematically)
       EXPECT_NEAR(efd[j], epred[j], 1e-8) << "sample " << k << " task component " << j;
   }
   std::printf("kinematic: max |finite difference - L_S v| = %.3g m/s\n", worst);
+}
+
+// Sensors on any frame of the robot: with mount = Tool the rays leave fMe eMc, with Flange the
+// flange, computed here from the robot's poses; their readings are the servo library's ray/plane
+// intersection in that frame (analytic geometry), and the paper's scene mounted as the tool gives
+// the readings of the scene mounted as F_E, to rounding.
+TEST(SimProximitySensors, ArrayMountedOnTheToolOrTheFlange)
+{
+  vpRobotPandaSim robot(panda());
+  robot.set_flMe(kFlMe);
+  const vpHomogeneousMatrix eMc(0.02, -0.01, 0.04, 0.2, -0.3, 0.4);
+  robot.set_eMc(eMc);
+  const vpProximityArray array = vpProximityArray::paperRedundant();
+  std::mt19937 rng(7);
+  int compared = 0;
+  for (const vpSimMountFrame mount : {vpSimMountFrame::Tool, vpSimMountFrame::Flange, vpSimMountFrame::EndEffector}) {
+    vpSimProximitySensorsParams sp;
+    sp.mount = mount;
+    const vpSimProximitySensors sensors(array, sp);
+    for (int k = 0; k < 40; ++k) {
+      robot.setPosition(randomQ(rng));
+      const vpHomogeneousMatrix fMx = mount == vpSimMountFrame::Tool     ? robot.get_fMe() * eMc
+                                      : mount == vpSimMountFrame::Flange ? robot.get_fMflange()
+                                                                         : robot.get_fMe();
+      // a board 30 cm along -y of the mount frame, facing it (+z_T = +y of the mount: the
+      // paper's sensors look along -y of their frame)
+      const vpHomogeneousMatrix fMt = fMx * vpHomogeneousMatrix(0.0, -0.3, 0.0, -M_PI / 2, 0.0, 0.0);
+      robot.setTarget(fMt, 2.0, 2.0);
+      const vpSimProximityScan scan = sensors.sampleNow(robot);
+      const vpPlane xPlane = [&] {  // the board's plane in the mount frame
+        const vpHomogeneousMatrix xMt = fMx.inverse() * fMt;
+        const vpColVector n = xMt.getRotationMatrix().getCol(2);
+        const vpColVector p(xMt.getTranslationVector());
+        return vpPlane(n[0], n[1], n[2], -vpColVector::dotProd(n, p));
+      }();
+      for (unsigned i = 0; i < array.size(); ++i) {
+        const vpThinFieldSensor s = array.getSensor(i);
+        const vpColVector O = fMx.getRotationMatrix() * s.getOrigin() + vpColVector(fMx.getTranslationVector());
+        const vpColVector u = fMx.getRotationMatrix() * s.getAxis();
+        for (unsigned r = 0; r < 3; ++r) {
+          EXPECT_NEAR(scan.fOrigins[i][r], O[r], 1e-12);
+          EXPECT_NEAR(scan.fDirections[i][r], u[r], 1e-12);
+        }
+        const std::optional<double> d = s.measure(xPlane);
+        ASSERT_TRUE(d.has_value());
+        ASSERT_EQ(scan.readings[i].status, vpSimRangeStatus::Hit);
+        EXPECT_NEAR(*scan.readings[i].trueDistance, *d, 1e-9);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3 * 40 * static_cast<int>(array.size()));
+}
+
+// The trap of a program written for vpRobotFranka: the array as the tool (set_eMc) with the
+// sensors simulated on F_E used to see nothing; on the tool frame they see what the case study's
+// F_E mount sees.
+TEST(SimProximitySensors, PaperSceneMountedAsTheToolSeesWhatTheEndEffectorMountSees)
+{
+  const vpPandaPaperScene scene;
+  vpRobotPandaSim asE(panda()), asTool(panda());
+  scene.setUp(asE);
+  scene.setUp(asTool, vpPandaPaperScene::Mount::Tool);
+  EXPECT_TRUE(vpsim_test::near(asTool.get_fMe() * asTool.get_eMc(), asE.get_fMe(), 1e-12));
+  const vpProximityArray array = vpProximityArray::paperRedundant();
+  vpSimProximitySensorsParams onTool;
+  onTool.mount = vpSimMountFrame::Tool;
+  const vpSimProximityScan e = vpSimProximitySensors(array).sampleNow(asE);
+  const vpSimProximityScan t = vpSimProximitySensors(array, onTool).sampleNow(asTool);
+  const vpSimProximityScan trap = vpSimProximitySensors(array).sampleNow(asTool);  // rays from the flange
+  ASSERT_TRUE(e.allHit());
+  ASSERT_TRUE(t.allHit());
+  for (unsigned i = 0; i < array.size(); ++i)
+    EXPECT_NEAR(*t.readings[i].trueDistance, *e.readings[i].trueDistance, 1e-9);
+  EXPECT_FALSE(trap.allHit());
 }

@@ -71,9 +71,15 @@ public:
   /*! \p q: joints of the initial pose (vpPandaModel::inverseKinematics from q0).
       \return false when it is not reachable within the joint limits. */
   bool initialJoints(const vpPandaModel &model, vpColVector &q) const;
-  /*! Mounts the array (set_flMe), places the board (setTarget) and the arm at the initial joints
+  /*! Where setUp() mounts the array: as F_E (set_flMe(flMe), eMc unchanged: the case study's
+      mount) or as the tool frame (set_flMe(identity), set_eMc(flMe): F_E is the flange and the
+      array is F_C, the mount of a program also written for vpRobotFranka, which commands
+      TOOL_FRAME; simulate its sensors with vpSimProximitySensorsParams::mount = vpSimMountFrame::Tool).
+      Either way the array frame has the same pose at the same joints. */
+  enum class Mount { EndEffector, Tool };
+  /*! Mounts the array (see Mount), places the board (setTarget) and the arm at the initial joints
       (setPosition). \throw vpSimException::badState when the initial pose is not reachable. */
-  void setUp(vpRobotPandaSim &robot) const;
+  void setUp(vpRobotPandaSim &robot, Mount mount = Mount::EndEffector) const;
 
   // The construction steps, for a scene built from other numbers (the case study's configuration).
   /*! flMe = (t, R(Rx Ry Rz)). */

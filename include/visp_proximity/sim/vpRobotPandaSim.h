@@ -86,7 +86,7 @@ struct vpRobotPandaSimParams {
   const vpPandaModel panda = vpPandaModel::loadDefault();
   vpRobotPandaSim sim(panda);
   vpRobot &robot = sim;                               // servo code sees a ViSP robot
-  sim.setSamplingTime(0.01);                          // each setVelocity() = 10 physics steps of 1 ms
+  // the default sampling time is 10 ms: each setVelocity() = 10 physics steps of 1 ms
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
   vpMatrix eJe;
   robot.get_eJe(eJe);                                 // 6x7, twist of F_E in F_E
@@ -102,7 +102,9 @@ struct vpRobotPandaSimParams {
   default, so that F_E is the flange, as vpRobotFranka's end-effector frame); F_C (CAMERA_FRAME =
   TOOL_FRAME) a tool frame fixed on F_E by eMc (set_eMc(), identity by default), as vpRobotFranka.
   The case study mounts the proximity array as F_E (flMe); a program meant for vpRobotFranka too
-  mounts it as the tool (set_eMc) and commands TOOL_FRAME. F_T is the target board (plane z = 0
+  mounts it as the tool (set_eMc), commands TOOL_FRAME, and simulates its sensors on that frame
+  (vpSimProximitySensorsParams::mount = vpSimMountFrame::Tool; vpPandaPaperScene::setUp with
+  vpPandaPaperScene::Mount::Tool does both mounts). F_T is the target board (plane z = 0
   of F_T, +z_T facing the robot).
 
   Robot states (vpRobot::setRobotState), as vpRobotFranka: the robot starts in STATE_STOP.
@@ -121,8 +123,11 @@ struct vpRobotPandaSimParams {
   - setVelocity(): with a sampling time T > 0 (setSamplingTime(T), T a multiple of dt), the
     command is stored and then held for one control period: T / dt physics steps are done before
     setVelocity() returns (as ViSP's own simulators, vpSimulatorCamera, move by one sampling time
-    per setVelocity()). With T = 0 (the default), setVelocity() only stores the command, and the
-    caller steps (the case study does, to update its sensors after every physics step).
+    per setVelocity()). The default T is 10 ms (the multiple of dt nearest it, at least dt), so a
+    loop written against vpRobot alone moves. With T = 0, setVelocity() only stores the command
+    and the caller steps (the case study does, to update its sensors after every physics step);
+    setVelocity() then throws vpSimException::badState after 1000 calls in a row with no physics
+    step between them (a loop that would never move).
   A loop written for a real robot then runs here without a wait: each setVelocity() is one control
   period of simulated time. Sensors with a latency or a sampling period shorter than T need an
   update after every physics step: drive those with T = 0 and step().
@@ -173,7 +178,7 @@ class vpRobotPandaSim : public vpRobot, public vpSimSensorPlatform
 public:
   /*! \throw vpSimException::badParameter on a bad parameter. The robot starts at
       vpPandaModel::getQNeutral() at rest, in STATE_STOP, with flMe = eMc = identity, no target,
-      sampling time 0. */
+      sampling time 10 ms (the multiple of dt nearest it, at least dt). */
   explicit vpRobotPandaSim(const vpPandaModel &model, const vpRobotPandaSimParams &params = vpRobotPandaSimParams());
   ~vpRobotPandaSim() override;
   vpRobotPandaSim(const vpRobotPandaSim &) = delete;
@@ -191,7 +196,7 @@ public:
   vpRobot::vpRobotStateType setRobotState(const vpRobot::vpRobotStateType newState) override;
   /*! Control period T (s) of setVelocity(): T >= 0, a multiple of the physics step dt (to 1e-9 of
       dt). Each setVelocity() then does T / dt physics steps (class description, simulated time);
-      0 = setVelocity() does no step. \throw vpSimException::badParameter. */
+      0 = setVelocity() does no step (the caller steps). Default 10 ms. \throw vpSimException::badParameter. */
   void setSamplingTime(const double &delta_t);
   double getSamplingTime() const;  //!< s
 
@@ -261,6 +266,9 @@ public:
   /*! Same, written into \p fMe: no allocation (for the 100 Hz loop; a vpHomogeneousMatrix
       allocates when constructed). */
   void get_fMe(vpHomogeneousMatrix &fMe) const override;
+  /*! Pose in F_0 of the frame a simulated array is mounted on (vpSimProximitySensorsParams::mount):
+      F_E, the tool frame F_C (fMe eMc) or the flange, written into \p fMx (no allocation). */
+  void getMountPose(vpSimMountFrame frame, vpHomogeneousMatrix &fMx) const override;
   vpHomogeneousMatrix get_fMe(const vpColVector &q) const;  //!< pose of F_E in F_0 at \p q (vpRobotFranka's)
   vpHomogeneousMatrix get_fMc(const vpColVector &q) const;  //!< pose of F_C in F_0 at \p q
   vpHomogeneousMatrix get_fMflange() const;  //!< pose of the flange in F_0

@@ -16,7 +16,6 @@
 #include <visp_proximity/vpProximityArray.h>
 #include <visp_proximity/sim/vpSceneSnapshot.h>
 #include <visp_proximity/sim/vpSimSensorPlatform.h>
-#include <visp_proximity/sim/vpSceneSnapshot.h>
 
 /*! Result of one sensor's ray. */
 enum class vpSimRangeStatus {
@@ -55,13 +54,18 @@ struct vpSimProximitySensorsParams {
   double latency{0.0};         //!< s, >= 0: the output is the newest sample at least this old
   /*! Length (m) of the cast ray used to tell OutOfRange from NoHit; > maxRange. */
   double searchLength{10.0};
+  /*! Frame of the platform the array is fixed on: the array's sensor origins and axes are in it.
+      EndEffector (F_E) by default; Tool for an array mounted as the tool (set_eMc), so that the
+      same program commands TOOL_FRAME on the simulator and on a vpRobotFranka. */
+  vpSimMountFrame mount{vpSimMountFrame::EndEffector};
 };
 
 /*!
   \class vpSimProximitySensors
-  \brief The true array (vpProximityArray: sensor origins S_i and axes n_Si in F_E) simulated by
-  one closest-hit ray per sensor from S_i along n_Si, expressed in F_0 with the platform's current
-  fMe (vpSimSensorPlatform::castSensorRay: Bullet's ray test against the board for
+  \brief The true array (vpProximityArray: sensor origins S_i and axes n_Si in the mount frame,
+  F_E by default, see vpSimProximitySensorsParams::mount) simulated by one closest-hit ray per
+  sensor from S_i along n_Si, expressed in F_0 with the platform's current pose of that frame
+  (vpSimSensorPlatform::getMountPose; vpSimSensorPlatform::castSensorRay: Bullet's ray test against the board for
   vpRobotPandaSim, the analytic ray/rectangle intersection for vpSimKinematicEndEffector). A
   sensor never sees the robot; only the target is seen.
 

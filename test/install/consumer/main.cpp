@@ -38,6 +38,7 @@ int main()
   // The simulator: the installed model file, a Bullet world, 100 physics steps at rest.
   const vpPandaModel panda = vpPandaModel::load(PANDA_MODEL);
   vpRobotPandaSim robot(panda);
+  robot.setSamplingTime(0.0);  // stepped by hand below
   robot.setPosition(vpPandaModel::getQNeutral());
   robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);  // as every ViSP robot, before setVelocity()
   robot.setVelocity(vpRobot::JOINT_STATE, vpColVector(vpPandaModel::kDof, 0.0));
