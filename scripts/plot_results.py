@@ -16,7 +16,10 @@ Writes into <results>/figures/:
                               the criterion and lambda_m for every case (the report's case-I claim)
   stability_map*.<fmt>        from stability_map*.csv (vpprox_stability_map): the criterion versus theta
                               and versus the alpha error, at the desired and initial poses
-The noise-free task error e_true is drawn solid, the measured e that the law used faint behind it.
+The noise-free task error e_true is drawn solid, the measured e that the law used thinner, in the
+same colour, behind it. With --log-error the task-error row shows |e_i| in mm on a logarithmic axis
+(the final errors of a few tenths of a mm and of several mm, invisible on the linear cm axis, then
+differ by a decade).
 Titles name the case and its errors, read from the configuration (--config, default the repository's
 config/paper.yaml) and checked against the runs' CSV (n_T, n^_T): when they disagree (a run made with
 --set), the numbers of the CSV win and the title says so. Only the CSV contract of the README is used.
@@ -75,6 +78,8 @@ def parse_args(argv):
                    help="configuration the runs were made with, for the titles; checked against the CSV's "
                         f"normals (default: {DEFAULT_CONFIG})")
     p.add_argument("--no-per-run", action="store_true", help="only the per-case figures and the stability map")
+    p.add_argument("--log-error", action="store_true",
+                   help="task error row as |e_i| (mm) on a logarithmic axis instead of e_i (cm) on a linear one")
     p.add_argument("--quiet", "-q", action="store_true", help="print only the final line")
     a = p.parse_args(argv)
     fmts = []
@@ -468,17 +473,31 @@ ROW_LABELS = {"e": "task error (cm)", "v": "linear velocity\n(cm/s)", "w": "angu
               "c": r"$\min\{O_i - \rho_i\}$"}
 
 
-def draw_row(ax, d, row, with_lambda=False):
-    """One panel of a run: row 'e' task error, 'v' linear, 'w' angular velocity, 'c' criterion."""
+LOG_ERROR_LABEL = "|task error| (mm)"
+LOG_ERROR_FLOOR_MM = 1e-3  # |e_i| below 1 um is drawn at this floor on the log axis (an exact zero has no log)
+
+
+def draw_row(ax, d, row, with_lambda=False, log_error=False):
+    """One panel of a run: row 'e' task error, 'v' linear, 'w' angular velocity, 'c' criterion.
+    log_error: the task error as |e_i| in mm on a log axis."""
     t = d["t"]
     handles = []
     if row == "e":
+        import numpy as np
+        scale = 1000.0 if log_error else 100.0
+
+        def shown(x):
+            return np.maximum(np.abs(scale * x), LOG_ERROR_FLOOR_MM) if log_error else scale * x
         for i, c in enumerate(COMPONENT_COLOURS):
-            ax.plot(t, 100.0 * d[f"e_{i + 1}"], color=c, lw=0.5, alpha=0.3, zorder=1)
-            h, = ax.plot(t, 100.0 * d[f"e_true_{i + 1}"], color=c, lw=1.0, zorder=2, label=f"$e_{i + 1}$")
+            # the measured error: the same colour, thinner and half transparent, visible behind the true one
+            ax.plot(t, shown(d[f"e_{i + 1}"]), color=c, lw=0.45, alpha=0.5, zorder=1)
+            h, = ax.plot(t, shown(d[f"e_true_{i + 1}"]), color=c, lw=1.1, zorder=2,
+                         label=f"$|e_{i + 1}|$" if log_error else f"$e_{i + 1}$")
             handles.append(h)
-        h, = ax.plot([], [], color="0.45", lw=0.8, alpha=0.6, label="measured $e_i$\n(faint, noisy)")
+        h, = ax.plot([], [], color="0.35", lw=0.45, alpha=0.5, label="measured\n(thin, noisy)")
         handles.append(h)
+        if log_error:
+            ax.set_yscale("log")
     elif row in ("v", "w"):
         scale = 100.0 if row == "v" else 180.0 / math.pi
         sym = "v" if row == "v" else r"\omega"
@@ -599,7 +618,7 @@ def plot_case(plt, case, runs, summary, cfg_case, figdir, args, written):
                 if d is None:
                     ax.text(0.5, 0.5, "not run", ha="center", va="center", transform=ax.transAxes, color="0.4")
                     continue
-                h = draw_row(ax, d, row)
+                h = draw_row(ax, d, row, log_error=args.log_error)
                 row_handles = row_handles or h
                 mark_end(ax, d, t_max)
                 if r == 0:
@@ -614,7 +633,7 @@ def plot_case(plt, case, runs, summary, cfg_case, figdir, args, written):
                 plt.setp(ax.get_xticklabels(), visible=False)
             else:
                 ax.set_xlabel("t (s)")
-        axes[r][0].set_ylabel(ROW_LABELS[row])
+        axes[r][0].set_ylabel(LOG_ERROR_LABEL if row == "e" and args.log_error else ROW_LABELS[row])
         if row == "c":
             axes[r][0].set_ylim(*criterion_limits(crit_runs))
         if row_handles:
@@ -640,8 +659,9 @@ def plot_run(plt, case, arr, law, d, summary, cfg_case, figdir, args, written):
     fig.subplots_adjust(left=left_in / COLUMN_IN, right=1 - right_in / COLUMN_IN, top=1 - top_in / height,
                         bottom=bottom_in / height, hspace=0.2)
     for ax, row in zip(axes, rows):
-        h = draw_row(ax, d, row, with_lambda=True)
-        ax.set_ylabel(ROW_LABELS[row] if row != "c" else ROW_LABELS[row] + ",  " + r"$\lambda_m$")
+        h = draw_row(ax, d, row, with_lambda=True, log_error=args.log_error)
+        label = LOG_ERROR_LABEL if row == "e" and args.log_error else ROW_LABELS[row]
+        ax.set_ylabel(label if row != "c" else label + ",  " + r"$\lambda_m$")
         ax.legend(handles=h, loc="center left", bbox_to_anchor=(1.04, 0.5), borderaxespad=0.0,
                   handlelength=1.4, labelspacing=0.35)
     axes[-1].set_ylim(*criterion_limits([d], with_lambda=True))

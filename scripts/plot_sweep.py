@@ -21,6 +21,14 @@ Writes into <dir>/figures/ (PNG and PDF by default), one panel per array (rows) 
             Gershgorin test predicts a stable closed loop. A random design is drawn as scattered
             points, the zero line from a triangulation.
 
+Axis labels are the configuration's own words: the description and unit of the swept key in the
+schema tables of the configuration the sweep was made with (provenance.txt names it; its "# schema:...
+begin/end" comments are generated from the schema and checked by the test suite), with the key below
+it (the file is found by the content hash provenance.txt records, so an edited configuration is not
+taken for it); titles name the sweep (its file), the case, the plant and the number of point-runs
+(summary.md). A folder without them (an older sweep, a configuration moved or edited since) gets the
+raw keys.
+
 Exit status: 0 figures written; 2 bad arguments, or a folder without a readable, non-empty points.csv
 (nothing is created for it).
 """
@@ -33,14 +41,19 @@ import sys
 
 FORMATS = ("png", "pdf", "svg")
 FIXED = ("point", "array", "law")
+# The result columns after the axes: from status to message. These must be there; the later ones
+# (the spectrum of M and the reduced plane dynamics' prediction) are read when present.
 RESULT_COLUMNS = ("status", "time_to_converge_s", "final_error_true_m", "min_criterion", "min_lambda_min",
                   "predicted_criterion_initial", "predicted_criterion_desired", "t_end_s", "message")
+OPTIONAL_NUMBERS = ("min_min_re_eig", "predicted_min_re_eig_initial", "predicted_min_re_eig_desired",
+                    "predicted_time_to_converge_s")
 # Outcomes in a fixed order and colour (Okabe-Ito where possible; refused light grey).
 OUTCOMES = ("converged", "not-converged", "diverged", "target-lost", "joint-limit", "singular", "collision",
             "non-finite", "refused", "error")
 OUTCOME_COLOURS = ("#009E73", "#E69F00", "#D55E00", "#CC79A7", "#0072B2", "#56B4E9", "#000000", "#F0E442",
                    "#DDDDDD", "#999999")
 MAX_SLICE_VALUES = 4
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def fail(msg):
@@ -97,16 +110,20 @@ def read_points(folder):
         fail(f"{path}: cannot read: {e}")
     if not header:
         fail(f"{path}: empty")
-    if tuple(header[:3]) != FIXED or tuple(header[-len(RESULT_COLUMNS):]) != RESULT_COLUMNS:
+    first = header.index("status") if "status" in header else -1
+    tail = header[first:] if first >= 0 else []
+    if tuple(header[:3]) != FIXED or not tail or tail[-1] != "message" or \
+            any(c not in tail for c in RESULT_COLUMNS) or len(set(header)) != len(header):
         fail(f"{path}: not a vpprox_sweep points.csv (header {','.join(header or [])[:120]})")
     if not rows:
         fail(f"{path}: no rows")
-    axes = header[3:len(header) - len(RESULT_COLUMNS)]
+    axes = header[3:first]
     if not axes:
         fail(f"{path}: no axis column")
     out = []
     measured = ("time_to_converge_s", "final_error_true_m", "min_criterion", "min_lambda_min",
-                "predicted_criterion_initial", "predicted_criterion_desired", "t_end_s")
+                "predicted_criterion_initial", "predicted_criterion_desired", "t_end_s") + \
+        tuple(c for c in OPTIONAL_NUMBERS if c in tail)
     for i, r in enumerate(rows, start=2):
         if len(r) != len(header):
             fail(f"{path}:{i}: {len(r)} fields, the header has {len(header)}")
@@ -123,11 +140,132 @@ def read_points(folder):
     return axes, out
 
 
+# --------------------------------------------------------------------------------------------------
+# What the axes and the sweep are: the configuration's schema comments, provenance.txt, summary.md
+# --------------------------------------------------------------------------------------------------
+def read_text(path, limit=4 << 20):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read(limit)
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def provenance_inputs(folder):
+    """{'config': (path, sha256), 'sweep': (path, sha256), ...} from <folder>/provenance.txt."""
+    text = read_text(os.path.join(folder, "provenance.txt")) or ""
+    out = {}
+    for line in text.splitlines():
+        m = re.match(r"input (\w+) (.+) sha256 ([0-9a-f]{64})$", line.strip())
+        if m:
+            out[m.group(1)] = (m.group(2), m.group(3))
+    return out
+
+
+def resolve_input(entry, folder):
+    """The file of a provenance.txt input whose content has the recorded SHA-256: its path absolute or
+    relative to the working folder, the repository or the result folder, or its name in the
+    repository's config/ (provenance names a file outside the repository by its name); None if none."""
+    import hashlib
+    if not entry:
+        return None
+    path, digest = entry
+    cands = [path] if os.path.isabs(path) else [path, os.path.join(REPO, path), os.path.join(folder, path),
+                                                 os.path.join(REPO, "config", os.path.basename(path))]
+    for c in cands:
+        try:
+            with open(c, "rb") as f:
+                if hashlib.sha256(f.read(16 << 20)).hexdigest() == digest:
+                    return c
+        except OSError:
+            continue
+    return None
+
+
+def schema_entries(config_text):
+    """{(block, path): entry text} from the '# schema:<block> begin' ... '# schema:<block> end' comments."""
+    entries, block, cur = {}, None, None
+    for line in (config_text or "").splitlines():
+        m = re.match(r"#\s*schema:(\w+) (begin|end)\s*$", line.strip())
+        if m:
+            block, cur = (m.group(1) if m.group(2) == "begin" else None), None
+            continue
+        if block is None or not line.startswith("#"):
+            continue
+        m = re.match(r"#   (\S+): (.*)$", line)
+        if m and not line.startswith("#    "):
+            cur = (block, m.group(1))
+            entries[cur] = m.group(2).strip()
+        elif cur is not None and line.startswith("#     "):
+            entries[cur] += " " + line[1:].strip()
+    return entries
+
+
+def parse_entry(text):
+    """(unit, description) of a schema entry 'type; [unit;] required|optional|default X. description'
+    (the description may hold '; ' itself)."""
+    parts = [p.strip() for p in text.split("; ")]
+    for k, p in enumerate(parts):
+        m = re.match(r"(required|optional|default .*?)\.(?: (.*))?$", p)
+        if k > 0 and m:
+            units = [u for u in parts[1:k] if re.fullmatch(r"[A-Za-z0-9/^*]{1,8}", u)]
+            return (units[-1] if units else ""), "; ".join([m.group(2) or ""] + parts[k + 1:]).strip()
+    return "", ""
+
+
+def short_description(desc, path):
+    """The description's first clause (up to a comma, a parenthesis, a semicolon or '...'), at most 56
+    characters; the entry's name when the description is a continuation of its neighbour's."""
+    d = re.sub(r"^(\.\.\.\s*)?(and\s+)?", "", desc.strip())
+    d = re.split(r",\s| \(|;\s|\. |\s*\.\.\.", d, maxsplit=1)[0].strip()
+    if len(d) < 4:
+        d = re.sub(r"_(deg|m|s|rad)$", "", path.split(".")[-1]).replace("_", " ")
+    return d if len(d) <= 56 else d[:53].rstrip() + "..."
+
+
+def axis_label(key, schema):
+    """'<description> (<unit>)\n<key>' for a swept key, or the key when the schema does not name it."""
+    m = re.match(r"([a-z_]+)(?:\[[^\]]*\])?\.(.+)$", key)
+    if not m or not schema:
+        return key
+    block, rest = m.group(1), m.group(2)
+    index = re.search(r"\[(\d+)\]$", rest)
+    forms = [rest, re.sub(r"\[\d+\]", "[i]", rest), re.sub(r"\[\d+\]$", "", rest)]
+    for (b, path), text in schema.items():
+        if b != block:
+            continue
+        pat = "^" + re.sub(r"<[^>]+>", r"[^.]+", re.escape(path).replace(r"\<", "<").replace(r"\>", ">")) + "$"
+        if any(re.match(pat, f) for f in forms):
+            unit, desc = parse_entry(text)
+            head = short_description(desc, path)
+            if index and "[i]" not in path:
+                head += f" [{int(index.group(1)) + 1}]"
+            return f"{head}" + (f" ({unit})" if unit else "") + f"\n{key}"
+    return key
+
+
+def sweep_context(folder):
+    """(title, schema) of a result folder: 'Sweep <name>: case K, <plant> plant, N point-runs' from
+    provenance.txt and summary.md, the schema entries of its configuration ({} when not found)."""
+    inputs = provenance_inputs(folder)
+    name = os.path.basename(os.path.normpath(folder))
+    if inputs.get("sweep"):
+        name = os.path.splitext(os.path.basename(inputs["sweep"][0]))[0]
+    title = f"Sweep {name}"
+    summary = read_text(os.path.join(folder, "summary.md"), 1 << 16) or ""
+    m = re.search(r"case (\d+), plant (\w+), .*?= (\d+) point-runs", summary)
+    if m:
+        title += f": case {m.group(1)}, {m.group(2)} plant, {m.group(3)} point-runs"
+    cfg = resolve_input(inputs.get("config"), folder)
+    return title, schema_entries(read_text(cfg)) if cfg else {}
+
+
 class AxisScale:
     """Positions of an axis's values: the numbers themselves, or indices for names."""
 
-    def __init__(self, key, values):
+    def __init__(self, key, values, schema=None):
         self.key = key
+        self.text = axis_label(key, schema or {})
         uniq = sorted(set(values), key=lambda v: (math.isnan(number(v)), number(v), v))
         self.numeric = all(not math.isnan(number(v)) for v in uniq)
         self.labels = uniq
@@ -137,7 +275,7 @@ class AxisScale:
         return self.pos[v]
 
     def label(self):
-        return self.key
+        return self.text
 
 
 def slug(s):
@@ -213,7 +351,8 @@ def legend_outcomes(fig, present, mpatches):
 
 def plot_1d(folder, axis, rows, args, plt, mpatches):
     arrays, laws = panels(rows)
-    scale = AxisScale(axis, [r[axis] for r in rows])
+    title, schema = sweep_context(folder)
+    scale = AxisScale(axis, [r[axis] for r in rows], schema)
     written = []
     present = {outcome_index(r["status"]) for r in rows}
     for kind in ("outcome", "time"):
@@ -261,9 +400,9 @@ def plot_1d(folder, axis, rows, args, plt, mpatches):
                     ax.set_xticks(range(len(scale.labels)))
                     ax.set_xticklabels(scale.labels, rotation=30, fontsize=6)
                 if i == len(arrays) - 1:
-                    ax.set_xlabel(axis, fontsize=7)
+                    ax.set_xlabel(scale.label(), fontsize=7)
         legend_outcomes(fig, present, mpatches)
-        fig.suptitle(f"{os.path.basename(os.path.normpath(folder))}: "
+        fig.suptitle(f"{title}\n"
                      + ("outcome and criterion" if kind == "outcome" else "time to converge")
                      + (" (dashed: predicted criterion crosses 0)" if kind == "time" else ""), fontsize=9)
         written += save(fig, folder, f"{kind}_{slug(axis)}", args)
@@ -274,7 +413,8 @@ def plot_1d(folder, axis, rows, args, plt, mpatches):
 def plot_pair(folder, xa, ya, fixed, rows, args, plt, mpatches, mcolors, tri):
     import numpy as np
     arrays, laws = panels(rows)
-    sx, sy = AxisScale(xa, [r[xa] for r in rows]), AxisScale(ya, [r[ya] for r in rows])
+    title, schema = sweep_context(folder)
+    sx, sy = AxisScale(xa, [r[xa] for r in rows], schema), AxisScale(ya, [r[ya] for r in rows], schema)
     written = []
     present = {outcome_index(r["status"]) for r in rows}
     cmap = mcolors.ListedColormap(OUTCOME_COLOURS)
@@ -328,8 +468,8 @@ def plot_pair(folder, xa, ya, fixed, rows, args, plt, mpatches, mcolors, tri):
                             pass
                 ax.set_title(f"{arr}, {law}", fontsize=8)
                 ax.tick_params(labelsize=7)
-                ax.set_xlabel(xa, fontsize=6)
-                ax.set_ylabel(ya, fontsize=6)
+                ax.set_xlabel(sx.label(), fontsize=6)
+                ax.set_ylabel(sy.label(), fontsize=6)
                 for s, setter, tick in ((sx, ax.set_xticks, ax.set_xticklabels), (sy, ax.set_yticks, ax.set_yticklabels)):
                     if not s.numeric:
                         setter(range(len(s.labels)))
@@ -339,7 +479,7 @@ def plot_pair(folder, xa, ya, fixed, rows, args, plt, mpatches, mcolors, tri):
         elif im is not None:
             cb = fig.colorbar(im, ax=axs, shrink=0.8)
             cb.set_label("time to converge (s); grey: never", fontsize=7)
-        fig.suptitle(f"{os.path.basename(os.path.normpath(folder))}: "
+        fig.suptitle(f"{title}: "
                      + ("outcome" if kind == "outcome" else "time to converge")
                      + (f" ({title_fixed})" if title_fixed else "")
                      + "\nblack line: predicted criterion = 0 (eq. 18, min over the initial and desired poses)",

@@ -40,6 +40,13 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME scripts_plot_results COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_plot_results.py)
   set_tests_properties(scripts_plot_results PROPERTIES TIMEOUT 600)
+  # scripts/plot_sweep.py on a small sweep made by the built vpprox_sweep (its points.csv as it is
+  # today), with the axis labels and the title read from the schema comments and the sweep.
+  if(TARGET vpprox_sweep)
+    add_test(NAME scripts_plot_sweep COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_plot_sweep.py
+             $<TARGET_FILE:vpprox_sweep>)
+    set_tests_properties(scripts_plot_sweep PROPERTIES TIMEOUT 600)
+  endif()
 endif()
 # vpprox_sweep beyond one machine (issue 18): mpirun -np 1, 2, 3 and three merged shards give the
 # --jobs 1 bytes; a rank killed mid-sweep keeps the finished point-runs and the rerun resumes them.

@@ -294,6 +294,36 @@ class PlotResultsTest(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertTrue(os.path.exists(os.path.join(folder, "figures", "case99999999999999999999.png")))
 
+    def test_log_error_draws_magnitudes_in_mm_on_a_log_axis(self):
+        # --log-error: the error row is |e_i| in mm (floored at 1 um) on a log axis; the default is
+        # e_i in cm on a linear axis. Checked on the drawn data of one panel, then end to end.
+        import importlib.util
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+        spec = importlib.util.spec_from_file_location("plot_results", SCRIPT)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        t = np.array([0.0, 0.01, 0.02])
+        d = {"t": t}
+        for i in range(3):
+            d[f"e_true_{i + 1}"] = np.array([-0.0052, 0.00065, 0.0]) * (i + 1)
+            d[f"e_{i + 1}"] = d[f"e_true_{i + 1}"] + 0.001
+        for log_error in (False, True):
+            fig, ax = plt.subplots()
+            mod.draw_row(ax, d, "e", log_error=log_error)
+            self.assertEqual(ax.get_yscale(), "log" if log_error else "linear")
+            true_line = [ln for ln in ax.get_lines() if ln.get_label() in ("$|e_1|$", "$e_1$")][0]
+            want = np.maximum(np.abs(1000.0 * d["e_true_1"]), 1e-3) if log_error else 100.0 * d["e_true_1"]
+            np.testing.assert_allclose(true_line.get_ydata(), want, rtol=0, atol=1e-12)
+            measured = [ln for ln in ax.get_lines() if ln.get_label().startswith("_") and len(ln.get_xdata()) == 3]
+            self.assertEqual(len(measured), 3)  # one measured curve per component, drawn visibly
+            self.assertGreaterEqual(min(ln.get_alpha() for ln in measured), 0.4)
+            plt.close(fig)
+        p = run(self.results, "--log-error", "--no-per-run", "-q", "--format", "png")
+        self.assertEqual(p.returncode, 0, p.stderr)
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
