@@ -163,6 +163,52 @@ public:
                                   const vpColVector &qmax, vpColVector &qdot2, double rho = 0.1, double rho1 = 0.3,
                                   double lambda_tune = 0.7) const;
 
+  /*! Outcome of computeJointLimitSaturation(). */
+  struct JointSaturation {
+    unsigned int saturated{0};  //!< joints held at a bound of their velocity
+    /*! s in [0, 1]: the task velocity J q_dot is s times the desired one, J q_dot_d (1: the task is
+        kept exactly; below 1: no joint velocity within the bounds keeps it, its speed is scaled). */
+    double taskScale{1.0};
+    /*! The whole twist of F_E was kept, W q_dot = W qdot_d (not only the task): the motion the
+        task leaves free (along the plane, about its normal) is unchanged too. */
+    bool twistPreserved{false};
+    /*! No held set kept even s = 0 with the command as given: its part in the null space of J
+        (a secondary task, the new law's own) was dropped, the task's J^+ J qdot_d kept. */
+    bool nullSpaceDropped{false};
+    /*! A joint beyond its limit by more than qdotMax T: no velocity within the bounds keeps any
+        task velocity; the command is clamped to the bounds (J q_dot is then not s J qdot_d). */
+    bool clamped{false};
+    bool taskPreserved() const { return taskScale == 1.0 && !clamped; }  //!< s = 1
+  };
+  /*! Hard joint limits: the joint velocity nearest in the task's terms to \p qdotDesired (the law's
+      q_dot plus any secondary task) that keeps every joint within [qmin, qmax] at the next control
+      period, by saturation in the null space (SNS: Flacco, De Luca and Khatib, "Control of
+      redundant robots under hard joint constraints: saturation in the null space", IEEE T-RO
+      31(3), 2015, Algorithm 1 with task scaling). Call after computeJointControlLaw() (it uses
+      J = L_e EVe eJe of that step). The bounds of joint i are
+        qdot_i in [max((qmin_i - q_i) / T, -qdotMax_i), min((qmax_i - q_i) / T, qdotMax_i)],
+      T = \p period, so that q_i + T qdot_i stays within the limits (a joint already beyond one is
+      brought back at most at qdotMax_i). A joint whose desired velocity leaves its bounds is held at
+      the bound it crosses and the velocity is solved again with the other joints
+      (qdot = qN + Jf^+ (s J qdot_d - J qN - Jf zf) + zf, Jf = J with the held joints' columns
+      zeroed, zf = qdot_d on the free joints, qN the held joints' velocities), the most critical
+      joint first, until none leaves its bounds. The whole twist W q_dot = W qdot_d (W = EVe eJe) is
+      kept first, as long as the free joints span its six directions (one joint held on a 7-joint
+      arm): the task alone would let the held joint's share move F_E along the plane, off the
+      board. Otherwise the task J q_dot = J qdot_d is kept. When no set of held joints keeps the task (the free
+      joints' Jf of rank < 3, or its speed would break a bound), the largest task scale s found is
+      used: the direction of the task velocity is kept, its speed scaled. When not even s = 0 holds
+      because of the command's part in the null space of J, that part is dropped first
+      (JointSaturation::nullSpaceDropped). Without any bound in the
+      way qdot = qdot_d exactly. Unlike the secondary task of computeJointLimitAvoidance(), which
+      slows a joint by a gain, this holds the limit; the two can be combined (its output as part
+      of \p qdotDesired). \p qdot is written (size n; no heap allocation once it has size n).
+      \throw badParameter before computeJointControlLaw(), on a non-finite input, qmax <= qmin,
+      qdotMax <= 0 or period <= 0; badDimension when a vector does not have n entries. */
+  JointSaturation computeJointLimitSaturation(const vpColVector &q, const vpColVector &qdotDesired,
+                                              const vpColVector &qmin, const vpColVector &qmax,
+                                              const vpColVector &qdotMax, double period, vpColVector &qdot) const;
+
   vpColVector getError() const;              //!< e (3) of the last step
   vpMatrix getInteractionMatrix() const;     //!< L_e (3x6) of the last step
   vpMatrix getInverse() const;               //!< the inverse used (6x3): L^+ or L^-

@@ -199,6 +199,104 @@ void writeQ(const vpProximity::VecQ &x, vpColVector &out)
     out.data[i] = x(i);
 }
 
+// Saturation in the null space (Flacco, De Luca, Khatib, IEEE T-RO 2015, Algorithm 1 with task
+// scaling) of the R-row task A qdot = A z within lo <= qdot <= hi: with the held joints (free[i]
+// false) at qN, qdot(s) = b + s a, a = Af^+ A z, b = qN + zf - Af^+ (A qN + Af zf), Af = A with the
+// held joints' columns zeroed, zf = z on the free joints; then A qdot(s) = s A z whenever rank Af = R.
+// Returns the largest s in [0, 1] found (-1: none keeps even s = 0) and writes its qdot and held set.
+template <int R>
+double saturateInNullSpace(const Eigen::Matrix<double, R, Eigen::Dynamic, 0, R, vpProximity::kMaxJoints> &A,
+                           const vpProximity::VecQ &z, const vpProximity::VecQ &lo, const vpProximity::VecQ &hi,
+                           vpProximity::VecQ &qdot, bool *held)
+{
+  using MatRQ = Eigen::Matrix<double, R, Eigen::Dynamic, 0, R, vpProximity::kMaxJoints>;
+  using VecR = Eigen::Matrix<double, R, 1>;
+  using MatR = Eigen::Matrix<double, R, R>;
+  const int n = static_cast<int>(z.size());
+  const VecR xd = A.lazyProduct(z);
+  bool free[vpProximity::kMaxJoints], bestFree[vpProximity::kMaxJoints];
+  for (int i = 0; i < n; ++i) free[i] = true;
+  vpProximity::VecQ qN = vpProximity::VecQ::Zero(n), bestQN = qN, a(n), b(n), zf(n);
+  MatRQ Af(R, n);
+  auto solve = [&]() {
+    for (int i = 0; i < n; ++i) {
+      if (free[i])
+        Af.col(i) = A.col(i);
+      else
+        Af.col(i).setZero();
+      zf(i) = free[i] ? z(i) : 0.0;
+    }
+    MatR Ginv;
+    double ratio = 0.0;
+    if (!invertGram<R>(Af.lazyProduct(Af.transpose()), Ginv, ratio)) return false;  // rank Af < R
+    const VecR rest = A.lazyProduct(qN) + Af.lazyProduct(zf);
+    a.noalias() = Af.transpose().lazyProduct(Ginv.lazyProduct(xd));
+    b.noalias() = qN + zf - Af.transpose().lazyProduct(Ginv.lazyProduct(rest));
+    return true;
+  };
+  auto tol = [&](int i) { return 1e-12 * (1.0 + std::fabs(lo(i)) + std::fabs(hi(i))); };
+  // the largest s in [0, 1] with lo <= b + s a <= hi for every joint, or -1 when there is none
+  auto scale = [&]() {
+    double sLo = 0.0, sHi = 1.0;
+    for (int i = 0; i < n; ++i) {
+      const double l = lo(i) - tol(i) - b(i), h = hi(i) + tol(i) - b(i);  // l <= s a_i <= h
+      if (std::fabs(a(i)) <= 1e-15) {
+        if (l > 0.0 || h < 0.0) return -1.0;
+        continue;
+      }
+      sLo = std::max(sLo, (a(i) > 0.0 ? l : h) / a(i));
+      sHi = std::min(sHi, (a(i) > 0.0 ? h : l) / a(i));
+    }
+    return sLo <= sHi ? sHi : -1.0;
+  };
+  // the free joint to hold: of those outside their bounds at s = 1, the first to cross its bound as
+  // s grows from 0 (the most critical one), with that bound
+  auto critical = [&](double &bound) {
+    int best = -1;
+    double first = HUGE_VAL;
+    for (int i = 0; i < n; ++i) {
+      if (!free[i]) continue;
+      const double v = b(i) + a(i);
+      const bool over = v > hi(i) + tol(i), under = v < lo(i) - tol(i);
+      if (!over && !under) continue;
+      const double edge = over ? hi(i) : lo(i);
+      const double sc = (over ? b(i) > edge : b(i) < edge) ? -HUGE_VAL : (edge - b(i)) / a(i);
+      if (sc < first) {
+        first = sc;
+        best = i;
+        bound = edge;
+      }
+    }
+    return best;
+  };
+  double bestS = -1.0;
+  for (int iter = 0; iter <= n; ++iter) {
+    if (!solve()) break;
+    const double sc = scale();
+    if (sc > bestS) {
+      bestS = sc;
+      bestQN = qN;
+      for (int i = 0; i < n; ++i) bestFree[i] = free[i];
+    }
+    if (sc >= 1.0) break;  // every bound holds at s = 1: the task kept
+    double bound = 0.0;
+    const int c = critical(bound);
+    if (c < 0) break;
+    free[c] = false;  // held at the bound its velocity crosses
+    qN(c) = bound;
+  }
+  if (bestS < 0.0) return -1.0;
+  for (int i = 0; i < n; ++i) free[i] = bestFree[i];
+  qN = bestQN;
+  solve();
+  qdot = b + std::min(bestS, 1.0) * a;
+  for (int i = 0; i < n; ++i) {
+    qdot(i) = std::min(std::max(qdot(i), lo(i)), hi(i));  // rounding only
+    held[i] = !bestFree[i];
+  }
+  return std::min(bestS, 1.0);
+}
+
 Eigen::Map<const Eigen::VectorXd> mapQ(const vpColVector &v) { return {v.data, static_cast<Eigen::Index>(v.size())}; }
 }  // namespace
 
@@ -392,6 +490,76 @@ void vpServoProximity::computeJointLimitAvoidance(const vpColVector &q, const vp
     out.noalias() -= (k * (1.0 + lambda_tune) * b * g) * m_joint.P.col(i);
   }
   writeQ(out, qdot2);
+}
+
+vpServoProximity::JointSaturation vpServoProximity::computeJointLimitSaturation(
+  const vpColVector &q, const vpColVector &qdotDesired, const vpColVector &qmin, const vpColVector &qmax,
+  const vpColVector &qdotMax, double period, vpColVector &qdot) const
+{
+  const char *where = "vpServoProximity::computeJointLimitSaturation";
+  checkJointVector(q, "q", where);
+  checkJointVector(qdotDesired, "qdotDesired", where);
+  checkJointVector(qmin, "qmin", where);
+  checkJointVector(qmax, "qmax", where);
+  checkJointVector(qdotMax, "qdotMax", where);
+  if (!(std::isfinite(period) && period > 0.0)) {
+    std::ostringstream os;
+    os << where << ": period = " << period << " s, must be finite and > 0";
+    throw vpProximityException(vpProximityException::badParameter, os.str());
+  }
+  const int n = m_joint.n;
+  vpProximity::VecQ lo(n), hi(n), qd(n);
+  for (int i = 0; i < n; ++i) {
+    const unsigned u = static_cast<unsigned>(i);
+    if (!std::isfinite(q[u]) || !std::isfinite(qdotDesired[u]) || !std::isfinite(qmin[u]) || !std::isfinite(qmax[u]) ||
+        !(qmax[u] > qmin[u]) || !std::isfinite(qdotMax[u]) || !(qdotMax[u] > 0.0)) {
+      std::ostringstream os;
+      os << where << ": joint " << i << ": q = " << q[u] << ", qdotDesired = " << qdotDesired[u] << ", [qmin, qmax] = ["
+         << qmin[u] << ", " << qmax[u] << "], qdotMax = " << qdotMax[u]
+         << ": every value must be finite, qmax > qmin and qdotMax > 0";
+      throw vpProximityException(vpProximityException::badParameter, os.str());
+    }
+    lo(i) = std::max((qmin[u] - q[u]) / period, -qdotMax[u]);
+    hi(i) = std::min((qmax[u] - q[u]) / period, qdotMax[u]);
+    if (lo(i) > hi(i)) {  // beyond a limit by more than qdotMax T: back toward it at qdotMax
+      const double back = q[u] > qmax[u] ? -qdotMax[u] : qdotMax[u];
+      lo(i) = hi(i) = back;
+    }
+    qd(i) = qdotDesired[u];
+  }
+  const Joint &j = m_joint;
+  JointSaturation out;
+  bool held[vpProximity::kMaxJoints];
+  vpProximity::VecQ result(n);
+  // 1. The whole twist of F_E, W qdot = W qdot_d: the task and the motion it leaves free (along the
+  //    plane, about its normal) both kept, when the free joints still span the six directions.
+  double s = saturateInNullSpace<6>(j.W, qd, lo, hi, result, held);
+  if (s >= 1.0) {
+    out.twistPreserved = true;
+  } else {
+    // 2. The task alone, J qdot = J qdot_d; then, when not even s = 0 holds because of the command's
+    //    part in the null space of J (a secondary task, the new law's own), without that part: the
+    //    task's minimum-norm joint velocity J^+ J qdot_d (the lower priority gives way first).
+    s = saturateInNullSpace<3>(j.J, qd, lo, hi, result, held);
+    if (s < 0.0) {
+      const vpProximity::VecQ qMin = j.Jplus.lazyProduct(j.J.lazyProduct(qd));
+      s = saturateInNullSpace<3>(j.J, qMin, lo, hi, result, held);
+      out.nullSpaceDropped = true;
+    }
+  }
+  if (s < 0.0) {  // a joint beyond its limit, brought back at qdotMax: no task velocity kept; clamped
+    out.clamped = true;
+    s = 0.0;
+    for (int i = 0; i < n; ++i) {
+      result(i) = std::min(std::max(qd(i), lo(i)), hi(i));
+      held[i] = result(i) != qd(i);
+    }
+  }
+  out.taskScale = s;
+  for (int i = 0; i < n; ++i)
+    if (held[i]) ++out.saturated;
+  writeQ(result, qdot);
+  return out;
 }
 
 vpColVector vpServoProximity::secondaryTaskJointLimitAvoidance(const vpColVector &q, const vpColVector &dq,

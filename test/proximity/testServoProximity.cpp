@@ -512,3 +512,105 @@ TEST(ServoProximityJoint, DegenerateInputsThrowTheirCode)
   EXPECT_EQ(errorCode([&] { task.secondaryTaskJointLimitAvoidance(q, q, vpColVector(7, -1.0), vpColVector(7, 1.0), 0.7); }),
             vpProximityException::badParameter);
 }
+
+// Saturation in the null space: every bound holds; without a bound in the way the command is
+// unchanged; with one, the task velocity J q_dot is kept exactly (or scaled, direction kept, when
+// no held set keeps it), checked with random Jacobians, commands and limits.
+TEST(ServoProximityJoint, JointLimitSaturationHoldsTheBoundsAndKeepsTheTask)
+{
+  std::mt19937 rng(611);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const vpProximityArray a = vpProximityArray::paperMinimal();
+  int kept = 0, scaled = 0, held = 0, dropped = 0;
+  for (int t = 0; t < 400; ++t) {
+    const Config c = randomConfig(a, rng);
+    vpServoProximity task(a);
+    task.setDesiredDistance(0.2);
+    task.setControlLaw(t % 2 ? vpServoProximity::NEW_GENERALIZED_INVERSE : vpServoProximity::CLASSICAL_PSEUDO_INVERSE);
+    task.set_eJe(randomJacobian(7, rng));
+    vpColVector qd = task.computeJointControlLaw(c.delta, c.n);
+    if (t % 3 == 0) qd += task.secondaryTask(randomQ(7, rng));  // with a secondary task in the null space
+    const vpMatrix J = task.getTaskJacobian();
+    vpColVector q(7), qmin(7), qmax(7), vmax(7, 0.0);
+    const double T = 0.01;
+    for (unsigned i = 0; i < 7; ++i) {
+      qmin[i] = -2.0;
+      qmax[i] = 2.0;
+      // some joints near a limit the command moves them toward: the bound T qdot <= distance is active
+      const double d = (t % 4 == 0) ? 0.5 : (std::fabs(u(rng)) < 0.4 ? std::fabs(qd[i]) * T * (0.2 + 0.6 * std::fabs(u(rng))) : 1.0);
+      q[i] = qd[i] > 0 ? qmax[i] - d : qmin[i] + d;
+      vmax[i] = (t % 5 == 0) ? 0.5 * std::fabs(qd[i]) + 1e-3 : 10.0;  // or a velocity bound below the command
+    }
+    vpColVector qdot;
+    const vpServoProximity::JointSaturation r = task.computeJointLimitSaturation(q, qd, qmin, qmax, vmax, T, qdot);
+    ASSERT_EQ(qdot.size(), 7u);
+    bool anyActive = false;
+    for (unsigned i = 0; i < 7; ++i) {
+      const double lo = std::max((qmin[i] - q[i]) / T, -vmax[i]), hi = std::min((qmax[i] - q[i]) / T, vmax[i]);
+      EXPECT_GE(qdot[i], lo - 1e-9) << "trial " << t << " joint " << i;
+      EXPECT_LE(qdot[i], hi + 1e-9) << "trial " << t << " joint " << i;
+      anyActive = anyActive || qd[i] > hi || qd[i] < lo;
+    }
+    const vpColVector xd = J * qd, x = J * qdot;
+    EXPECT_GE(r.taskScale, 0.0);
+    EXPECT_LE(r.taskScale, 1.0);
+    EXPECT_FALSE(r.clamped);  // every joint within its limits here
+    EXPECT_LT((x - r.taskScale * xd).frobeniusNorm(), 1e-9 * (1.0 + xd.frobeniusNorm())) << "trial " << t;
+    if (r.nullSpaceDropped) ++dropped;
+    if (!anyActive) {
+      EXPECT_EQ(r.saturated, 0u);
+      EXPECT_TRUE(r.taskPreserved());
+      EXPECT_LT((qdot - qd).frobeniusNorm(), 1e-12 * (1.0 + qd.frobeniusNorm())) << "unchanged without a bound";
+    } else {
+      EXPECT_TRUE(r.saturated > 0u || r.nullSpaceDropped) << "trial " << t;
+      ++held;
+    }
+    (r.taskPreserved() ? kept : scaled)++;
+  }
+  std::printf("SNS: %d of 400 with a bound in the way; task kept in %d, scaled in %d; null-space part dropped in %d\n",
+              held, kept, scaled, dropped);
+  EXPECT_GT(held, 100);
+  EXPECT_GT(scaled, 0);  // the velocity-bound trials cannot keep it at full speed
+}
+
+// Everything at rest at its limits: the only admissible velocity is 0 (task scale 0); bad inputs
+// throw their codes.
+TEST(ServoProximityJoint, JointLimitSaturationAtTheLimitsAndBadInputs)
+{
+  std::mt19937 rng(612);
+  const vpProximityArray a = vpProximityArray::paperMinimal();
+  const Config c = randomConfig(a, rng);
+  vpServoProximity task(a);
+  task.setDesiredDistance(0.2);
+  vpColVector qdot, q(7, 0.0), qmin(7, -1.0), qmax(7, 1.0), vmax(7, 1.0);
+  EXPECT_EQ(errorCode([&] { task.computeJointLimitSaturation(q, q, qmin, qmax, vmax, 0.01, qdot); }),
+            vpProximityException::badParameter);  // before computeJointControlLaw
+  task.set_eJe(randomJacobian(7, rng));
+  const vpColVector qd = task.computeJointControlLaw(c.delta, c.n);
+  for (unsigned i = 0; i < 7; ++i) q[i] = qd[i] > 0 ? 1.0 : -1.0;  // every joint at the limit it moves toward
+  const vpServoProximity::JointSaturation r = task.computeJointLimitSaturation(q, qd, qmin, qmax, vmax, 0.01, qdot);
+  // no joint moves further toward its limit; the task velocity is a scaled copy of the desired one
+  for (unsigned i = 0; i < 7; ++i) EXPECT_LE(qdot[i] * (qd[i] > 0 ? 1.0 : -1.0), 1e-12) << i;
+  const vpMatrix J = task.getTaskJacobian();
+  const vpColVector xd = J * qd;
+  EXPECT_LT((J * qdot - r.taskScale * xd).frobeniusNorm(), 1e-9 * xd.frobeniusNorm());
+  EXPECT_LT(r.taskScale, 1.0);  // measured for this seed: qdot_d is not admissible and no other q_dot keeps all of it
+  // a joint beyond its limit by more than qdotMax T is brought back at qdotMax, the command clamped
+  vpColVector far = q;
+  far[0] = qd[0] > 0 ? 1.5 : -1.5;
+  const vpServoProximity::JointSaturation rf = task.computeJointLimitSaturation(far, qd, qmin, qmax, vmax, 0.01, qdot);
+  EXPECT_EQ(qdot[0], qd[0] > 0 ? -1.0 : 1.0);
+  EXPECT_FALSE(rf.taskPreserved());
+  EXPECT_EQ(errorCode([&] { task.computeJointLimitSaturation(q, qd, qmin, qmax, vmax, 0.0, qdot); }),
+            vpProximityException::badParameter);
+  EXPECT_EQ(errorCode([&] { task.computeJointLimitSaturation(q, qd, qmax, qmin, vmax, 0.01, qdot); }),
+            vpProximityException::badParameter);
+  EXPECT_EQ(errorCode([&] { task.computeJointLimitSaturation(q, qd, qmin, qmax, vpColVector(7, 0.0), 0.01, qdot); }),
+            vpProximityException::badParameter);
+  vpColVector nanQ = q;
+  nanQ[2] = std::nan("");
+  EXPECT_EQ(errorCode([&] { task.computeJointLimitSaturation(nanQ, qd, qmin, qmax, vmax, 0.01, qdot); }),
+            vpProximityException::badParameter);
+  EXPECT_EQ(errorCode([&] { task.computeJointLimitSaturation(vpColVector(6, 0.0), qd, qmin, qmax, vmax, 0.01, qdot); }),
+            vpProximityException::badDimension);
+}

@@ -12,6 +12,8 @@ target_include_directories(test_sim_joint_constraint PRIVATE ${PROJECT_SOURCE_DI
 vpprox_add_gtest(test_sim_kinematic SOURCES test_kinematic.cpp LIBS sim)
 vpprox_add_gtest(test_sim_robot_vprobot SOURCES testRobotPandaSimVpRobot.cpp LIBS sim)
 vpprox_add_gtest(test_sim_paper_scene SOURCES testPandaPaperScene.cpp LIBS sim yaml-cpp)
+# Joint-limit avoidance that holds a soft limit (saturation in the null space) on the Bullet Panda.
+vpprox_add_gtest(test_sim_joint_limit_hold SOURCES test_joint_limit_hold.cpp LIBS sim)
 # The example apps/examples/servo_on_robot.cpp on case I: exit code 0 = the mean |e| of the last
 # second is below 5 mm (it prints it).
 add_test(NAME example_servo_on_robot
