@@ -87,6 +87,30 @@ endif()
 if(VPPROX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# Python bindings (python/): the module visp_proximity, built when an interpreter with its headers
+# and pybind11 are found. The interpreter is Debian's /usr/bin/python3 unless Python3_EXECUTABLE is
+# given: the python3 first on PATH may be another one, without Debian's numpy.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter the Python module is built for")
+endif()
+set(_vpprox_python_default OFF)
+if(VPPROX_BUILD_TOOLS)
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(_vpprox_python_default ON)
+    endif()
+  endif()
+endif()
+option(VPPROX_BUILD_PYTHON "Build the Python module visp_proximity (needs Python3 and pybind11)" ${_vpprox_python_default})
+if(VPPROX_BUILD_PYTHON)
+  if(NOT VPPROX_BUILD_TOOLS)
+    message(FATAL_ERROR "VPPROX_BUILD_PYTHON needs VPPROX_BUILD_TOOLS (the module binds the case-study runner)")
+  endif()
+  add_subdirectory(python)
+endif()
+
 add_subdirectory(docs)            # the `doc` target (Doxygen API documentation), when doxygen is found
 
 # ---------------------------------------------------------------------------

@@ -11,7 +11,7 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libboost-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev
   clang libclang-rt-14-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-dev python3-pytest pybind11-dev
   libopenmpi-dev openmpi-bin
   doxygen dpkg-dev file
 )

@@ -1,0 +1,59 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# The Python package visp_proximity: the extension visp_proximity._core (pybind11) binding the servo
+# library, the simulator and the case-study runner, and the pure-Python __init__.py around it.
+#
+# Build tree: <build>/python/visp_proximity/ is the importable package (PYTHONPATH=<build>/python).
+# Installed: <prefix>/lib/python3/dist-packages/visp_proximity (Debian's layout: /usr/bin/python3
+# reads /usr/lib/python3/dist-packages; for another prefix add that folder to PYTHONPATH).
+set(VPPROX_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Folder (relative to the prefix) the Python package visp_proximity is installed in")
+set(_pkg "${PROJECT_BINARY_DIR}/python/visp_proximity")
+
+pybind11_add_module(vpprox_python MODULE NO_EXTRAS  # no LTO: a fast link on a shared machine
+  src/vpPyModule.cpp
+  src/vpPyConvert.cpp
+  src/vpPyServo.cpp
+  src/vpPySim.cpp
+  src/vpPyCase.cpp
+)
+set_target_properties(vpprox_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY "${_pkg}")
+target_link_libraries(vpprox_python PRIVATE casestudy sim proximity)
+target_compile_definitions(vpprox_python PRIVATE VPPROX_PYTHON_INSTALL_DIR="${VPPROX_PYTHON_INSTALL_DIR}"
+                                                 VPPROX_INSTALL_PKGDATADIR="${VPPROX_INSTALL_PKGDATADIR}")
+vpprox_set_warnings(vpprox_python)
+
+# The pure-Python part and the type stubs, copied next to the extension (configure_file reruns
+# the configuration when one changes, so the build tree never holds a stale copy).
+foreach(f __init__.py _core.pyi py.typed)
+  configure_file(visp_proximity/${f} "${_pkg}/${f}" COPYONLY)
+endforeach()
+
+install(TARGETS vpprox_python LIBRARY DESTINATION ${VPPROX_PYTHON_INSTALL_DIR}/visp_proximity)
+install(FILES visp_proximity/__init__.py visp_proximity/_core.pyi visp_proximity/py.typed
+        DESTINATION ${VPPROX_PYTHON_INSTALL_DIR}/visp_proximity)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/examples/python/paper_figure.py
+        DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/examples/python)
+
+if(VPPROX_BUILD_TESTS)
+  # pytest from Debian (python3-pytest) run by the module's interpreter, on the build tree's
+  # package. Skipped (exit 77) when pytest is missing.
+  set(_pyenv "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "VPPROX_BINARY_DIR=${PROJECT_BINARY_DIR}"
+             "VPPROX_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "VPPROX_CASE_EXE=$<TARGET_FILE:vpprox_case>"
+             "VPPROX_SWEEP_EXE=$<TARGET_FILE:vpprox_sweep>" "PYTHONDONTWRITEBYTECODE=1")
+  if(VPPROX_SANITIZE MATCHES "address")
+    # An instrumented extension in an uninstrumented interpreter: the ASan runtime must be loaded
+    # first (docs/python.md). CPython's own allocations are not leaks of ours: leak checking off.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _pyenv "LD_PRELOAD=${_asan}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  add_test(NAME python_pytest
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/tests/run_pytest.py
+                   ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_pytest PROPERTIES ENVIRONMENT "${_pyenv}" SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # The shipped stubs (_core.pyi) are those the module's signatures generate now.
+  add_test(NAME python_stubs_current
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/tools/gen_stubs.py --check
+                   ${PROJECT_SOURCE_DIR}/python/visp_proximity/_core.pyi)
+  set_tests_properties(python_stubs_current PROPERTIES ENVIRONMENT "${_pyenv}")
+endif()
