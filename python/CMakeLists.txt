@@ -35,11 +35,16 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/examples/python/paper_figure.py
         DESTINATION ${VPPROX_INSTALL_PKGDATADIR}/examples/python)
 
 if(VPPROX_BUILD_TESTS)
+  # The C++ side of test_reference.py: the same calls, their results printed exactly.
+  add_executable(vpprox_python_reference tests/vpPyReference.cpp)
+  target_link_libraries(vpprox_python_reference PRIVATE sim proximity)
+  vpprox_set_warnings(vpprox_python_reference)
   # pytest from Debian (python3-pytest) run by the module's interpreter, on the build tree's
   # package. Skipped (exit 77) when pytest is missing.
   set(_pyenv "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "VPPROX_BINARY_DIR=${PROJECT_BINARY_DIR}"
              "VPPROX_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "VPPROX_CASE_EXE=$<TARGET_FILE:vpprox_case>"
-             "VPPROX_SWEEP_EXE=$<TARGET_FILE:vpprox_sweep>" "PYTHONDONTWRITEBYTECODE=1")
+             "VPPROX_SWEEP_EXE=$<TARGET_FILE:vpprox_sweep>"
+             "VPPROX_REFERENCE_EXE=$<TARGET_FILE:vpprox_python_reference>" "PYTHONDONTWRITEBYTECODE=1")
   if(VPPROX_SANITIZE MATCHES "address")
     # An instrumented extension in an uninstrumented interpreter: the ASan runtime must be loaded
     # first (docs/python.md). CPython's own allocations are not leaks of ours: leak checking off.

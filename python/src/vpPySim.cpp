@@ -279,8 +279,10 @@ void bindSim(py::module_ &m)
       .def_readwrite("maxDamping", &vpRobotPandaSimParams::maxDamping)
       .def_readwrite("robotTargetContact", &vpRobotPandaSimParams::robotTargetContact);
 
+  // vpRobotPandaSim's first C++ base is vpRobot (not bound): multiple_inheritance makes pybind11 apply
+  // the pointer offset of the cast to vpSimSensorPlatform instead of reinterpreting the pointer.
   py::class_<vpRobotPandaSim, vpSimSensorPlatform>(
-      m, "RobotPandaSim",
+      m, "RobotPandaSim", py::multiple_inheritance(),
       "Simulated Panda (Bullet, double precision): a vpRobot with vpRobotFranka's frames, states and calls.\n\n"
       "Starts at PandaModel.getQNeutral() in STATE_STOP. setVelocity() needs STATE_VELOCITY_CONTROL (else "
       "RobotError wrongStateError). Simulated time advances only by step() or, with a sampling time T > 0, by T "
