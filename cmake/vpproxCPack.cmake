@@ -19,6 +19,12 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 # simulator library also needs Bullet and yaml-cpp at link time; the tools read YAML with yaml-cpp.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libvisp-dev (>= 3.5), libeigen3-dev (>= 3.3), libopencv-dev, libbullet-dev, libbullet-extras-dev, libyaml-cpp-dev, pkg-config")
+if(VPPROX_BUILD_PYTHON)
+  # The Python module is built for one interpreter version (its ABI) and imports NumPy.
+  math(EXPR _vpprox_py_next "${Python3_VERSION_MINOR} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), "
+         "python3 (<< ${Python3_VERSION_MAJOR}.${_vpprox_py_next}), python3-numpy")
+endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-matplotlib, python3-numpy, openmpi-bin")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)   # dpkg-shlibdeps adds the tools' shared-library packages
 include(CPack)

@@ -17,9 +17,10 @@ pybind11_add_module(vpprox_python MODULE NO_EXTRAS  # no LTO: a fast link on a s
   src/vpPyCase.cpp
 )
 set_target_properties(vpprox_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY "${_pkg}")
-target_link_libraries(vpprox_python PRIVATE casestudy sim proximity)
-target_compile_definitions(vpprox_python PRIVATE VPPROX_PYTHON_INSTALL_DIR="${VPPROX_PYTHON_INSTALL_DIR}"
-                                                 VPPROX_INSTALL_PKGDATADIR="${VPPROX_INSTALL_PKGDATADIR}")
+target_link_libraries(vpprox_python PRIVATE casestudy sim proximity ${CMAKE_DL_LIBS})
+# The installed module finds <prefix>/share/visp_proximity (config/, data/) from its own folder.
+file(RELATIVE_PATH _pymod_to_pkgdata "/${VPPROX_PYTHON_INSTALL_DIR}/visp_proximity" "/${VPPROX_INSTALL_PKGDATADIR}")
+target_compile_definitions(vpprox_python PRIVATE VPPROX_PYMOD_TO_PKGDATA="${_pymod_to_pkgdata}")
 vpprox_set_warnings(vpprox_python)
 
 # The pure-Python part and the type stubs, copied next to the extension (configure_file reruns

@@ -20,11 +20,28 @@ std::string installedRoot()
   while (s.size() > 1 && s.back() == '/') s.pop_back();
   return s;
 }
+
+std::string &givenRoot()
+{
+  static std::string root;
+  return root;
+}
 }  // namespace
+
+bool vpSetPackageRoot(const std::string &root)
+{
+  std::error_code ec;
+  if (root.empty() || !fs::is_regular_file(fs::path(root) / "config" / "paper.yaml", ec)) return false;
+  std::string s = fs::path(root).lexically_normal().string();
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  givenRoot() = s;
+  return true;
+}
 
 std::string vpPackageRoot()
 {
   static const std::string root = [] {
+    if (!givenRoot().empty()) return givenRoot();
     const std::string installed = installedRoot();
     return installed.empty() ? std::string(VPPROX_SOURCE_ROOT) : installed;
   }();

@@ -11,6 +11,13 @@ get_target_property(_vpprox_launcher proximity CXX_COMPILER_LAUNCHER)
 if(NOT _vpprox_launcher)
   set(_vpprox_launcher "${CMAKE_CXX_COMPILER_LAUNCHER}")
 endif()
+# The Python module of a sanitized build needs the ASan runtime preloaded (docs/python.md).
+set(_vpprox_py_env "")
+if(VPPROX_BUILD_PYTHON AND VPPROX_SANITIZE MATCHES "address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(_vpprox_py_env "LD_PRELOAD=${_asan};ASAN_OPTIONS=detect_leaks=0")
+endif()
 function(vpprox_install_test name mode)
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND}
@@ -26,6 +33,8 @@ function(vpprox_install_test name mode)
       -DCASE_EXE=$<TARGET_FILE:vpprox_case>
       -DLAUNCHER=${_vpprox_launcher}
       -DSANITIZE=${VPPROX_SANITIZE}
+      -DPYTHON=$<$<BOOL:${VPPROX_BUILD_PYTHON}>:${Python3_EXECUTABLE}>
+      "-DPY_ENV=${_vpprox_py_env}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ${ARGN})
 endfunction()

@@ -163,6 +163,21 @@ elseif(MODE STREQUAL "tools")
     message(FATAL_ERROR "installed vpprox_case from another folder (${rc}):\n${out}\n${err}")
   endif()
   message(STATUS "installed vpprox_case ran from ${WORK_DIR}/elsewhere with ${pkg}/config/paper.yaml")
+  # The installed Python module (when built): imported from the moved prefix, it finds the installed
+  # configuration (whose model file exists only there) and runs a case.
+  if(PYTHON)
+    set(pydir "${prefix}/lib/python3/dist-packages")
+    if(NOT EXISTS "${pydir}/visp_proximity/__init__.py" OR NOT EXISTS "${pydir}/visp_proximity/_core.pyi")
+      message(FATAL_ERROR "the Python package is not installed in ${pydir}")
+    endif()
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${pydir}" ${PY_ENV} ${PYTHON} -c
+                            "import visp_proximity as vp; print(vp.defaultConfigFile()); r = vp.runCase(1, 'minimal', 'new', overrides=['control.duration_s=1.0']); print(r.status, len(r.rows['t']))"
+                    WORKING_DIRECTORY "${WORK_DIR}/elsewhere" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0 OR NOT out MATCHES "^${pkg}/config/paper.yaml\n")
+      message(FATAL_ERROR "installed Python module from the moved prefix (${rc}):\n${out}\n${err}")
+    endif()
+    message(STATUS "installed Python module ran a case with ${pkg}/config/paper.yaml: ${out}")
+  endif()
   # The developer's form is unchanged: the build tree's vpprox_case uses the source tree's config,
   # where the installed-only model file does not exist.
   if(EXISTS "${SOURCE_DIR}/data/panda_installed_only.yaml")
@@ -207,6 +222,22 @@ elseif(MODE STREQUAL "deb")
     string(REPLACE "." "\\." re "${f}")
     expect_output("\\./${re}\n" "dpkg-deb -c")
   endforeach()
+  if(PYTHON)
+    foreach(f usr/lib/python3/dist-packages/visp_proximity/__init__.py usr/lib/python3/dist-packages/visp_proximity/_core.pyi
+              usr/share/visp_proximity/examples/python/paper_figure.py)
+      string(REPLACE "." "\\." re "${f}")
+      expect_output("\\./${re}\n" "dpkg-deb -c")
+    endforeach()
+    expect_output("\\./usr/lib/python3/dist-packages/visp_proximity/_core\\.cpython-[^\n]*\\.so\n" "dpkg-deb -c")
+    # The package's files unpacked (not installed): the module imports and finds its configuration.
+    run(dpkg-deb -x ${debs} "${WORK_DIR}/root")
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${WORK_DIR}/root/usr/lib/python3/dist-packages" ${PY_ENV}
+                            ${PYTHON} -c "import visp_proximity as vp; print(vp.defaultConfigFile())"
+                    WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0 OR NOT out MATCHES "^${WORK_DIR}/root/usr/share/visp_proximity/config/paper.yaml\n")
+      message(FATAL_ERROR "the .deb's Python module (${rc}):\n${out}\n${err}")
+    endif()
+  endif()
 else()
   message(FATAL_ERROR "unknown MODE '${MODE}'")
 endif()
