@@ -57,6 +57,12 @@ if(VPPROX_BUILD_TESTS)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/tests/run_pytest.py
                    ${PROJECT_SOURCE_DIR}/python/tests)
   set_tests_properties(python_pytest PROPERTIES ENVIRONMENT "${_pyenv}" SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # The example as the documentation runs it (the figure into the test's folder); exit 3 when
+  # matplotlib is missing: reported as skipped.
+  add_test(NAME python_example_paper_figure
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_figure.py
+                   -o ${CMAKE_CURRENT_BINARY_DIR}/paper_figure.png)
+  set_tests_properties(python_example_paper_figure PROPERTIES ENVIRONMENT "${_pyenv}" SKIP_RETURN_CODE 3 TIMEOUT 300)
   # The shipped stubs (_core.pyi) are those the module's signatures generate now.
   add_test(NAME python_stubs_current
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/tools/gen_stubs.py --check
