@@ -69,9 +69,13 @@ void readRunCsv(const std::string &path, PyCaseRun &run)
   }
 }
 
-vpCaseConfig loadConfig(const std::string &config, const std::vector<std::string> &sets)
+// The configuration from the file \p config (empty: the package's paper.yaml), or from the YAML (or
+// JSON) text \p text when given (a dict on the Python side), then the --set values.
+vpCaseConfig loadConfig(const std::string &config, const std::vector<std::string> &sets,
+                        const std::optional<std::string> &text = std::nullopt)
 {
-  vpCaseConfig cfg = loadCaseConfig(config.empty() ? vpDefaultConfigFile() : config);
+  vpCaseConfig cfg = text ? loadCaseConfigFromString(*text, "<configuration dict>")
+                          : loadCaseConfig(config.empty() ? vpDefaultConfigFile() : config);
   applyOverrides(cfg, sets);  // all applied, then validated once (as vpprox_case --set)
   return cfg;
 }
@@ -84,7 +88,8 @@ vpCaseLaw parseLaw(const std::string &law)
 }
 
 PyCaseRun runOne(const std::string &config, int caseId, const std::string &array, const std::string &law,
-                 const std::string &plant, const std::vector<std::string> &sets, const std::optional<std::string> &csv)
+                 const std::string &plant, const std::vector<std::string> &sets, const std::optional<std::string> &csv,
+                 const std::optional<std::string> &configText)
 {
   vpRunSpec spec;
   spec.caseId = caseId;
@@ -98,7 +103,7 @@ PyCaseRun runOne(const std::string &config, int caseId, const std::string &array
   std::string tmpDir;
   {
     py::gil_scoped_release release;
-    const vpCaseConfig cfg = loadConfig(config, sets);
+    const vpCaseConfig cfg = loadConfig(config, sets, configText);
     cfg.caseById(caseId);  // vpConfigError naming the ids and arrays the configuration has
     cfg.array(array);
     if (csv) {
@@ -173,6 +178,7 @@ void bindCase(py::module_ &m)
       });
 
   m.def("_runCase", &runOne, "config"_a, "case"_a, "array"_a, "law"_a, "plant"_a, "overrides"_a, "csv"_a,
+        "configText"_a,
         "Runs one case (vpprox_case --case --array --law); releases the GIL.");
   m.def(
       "writeSummary",

@@ -75,6 +75,20 @@ def test_overrides_as_cli(tmp_path):
     assert (tmp_path / "py.csv").read_bytes() == (out / "case3-minimal-classical.csv").read_bytes()
 
 
+def test_config_as_a_dict(tmp_path):
+    yaml = pytest.importorskip("yaml")
+    with open(CONFIG) as f:
+        cfg = yaml.safe_load(f)
+    cfg["control"]["lambda"] = 0.5
+    vp.runCase(3, "redundant", "new", config=cfg, plant="kinematic", csv=tmp_path / "dict.csv")
+    vp.runCase(3, "redundant", "new", config=CONFIG, plant="kinematic", overrides=["control.lambda=0.5"],
+               csv=tmp_path / "file.csv")
+    assert (tmp_path / "dict.csv").read_bytes() == (tmp_path / "file.csv").read_bytes()
+    cfg["control"]["lambda"] = -1.0
+    with pytest.raises(vp.ConfigError, match="configuration dict.*control.lambda"):
+        vp.runCase(3, "redundant", "new", config=cfg, plant="kinematic")
+
+
 def test_default_config_is_the_package_one():
     assert os.path.samefile(vp.defaultConfigFile(), CONFIG)
 

@@ -9,6 +9,7 @@ with a NaN raises ValueError naming the argument; the library's errors raise Vis
 subclasses carrying its code and message. See docs/python.md.
 """
 import csv as _csv
+import json as _json
 import os as _os
 
 import numpy as _np
@@ -20,13 +21,18 @@ from ._core import __version__, _runCase, _runSweep, CaseRun  # noqa: F401
 def runCase(case, array, law, config=None, plant="bullet", overrides=(), csv=None):
     """Runs one case of the configuration, as ``vpprox_case --case case --array array --law law``.
 
-    config: the YAML file (None: the package's config/paper.yaml); overrides: "key=value" strings
+    config: the YAML file (None: the package's config/paper.yaml), or the configuration as a dict
+    (the YAML file's structure, e.g. from yaml.safe_load; relative paths in it are relative to
+    the package root, vp.packageRoot()); overrides: "key=value" strings
     as ``--set``; csv: where to keep the run's CSV (None: a temporary, removed). The GIL is
     released during the run. Returns a CaseRun: status, summary numbers and ``rows`` (dict column
     -> float64 array, the CSV's numbers to the last bit). Raises ConfigError, WriteError.
     """
+    text = None
+    if isinstance(config, dict):
+        text, config = _json.dumps(config), None  # JSON is YAML: yaml-cpp reads it
     return _runCase(str(config) if config is not None else "", int(case), str(array), str(law), str(plant),
-                    [str(o) for o in overrides], None if csv is None else str(csv))
+                    [str(o) for o in overrides], None if csv is None else str(csv), text)
 
 
 def rowsToStructured(run):

@@ -1328,7 +1328,7 @@ class WriteError(VispError):
 
 __version__: str
 
-def _runCase(config: str, case: int, array: str, law: str, plant: str, overrides: List[str], csv: Optional[str]) -> CaseRun:
+def _runCase(config: str, case: int, array: str, law: str, plant: str, overrides: List[str], csv: Optional[str], configText: Optional[str]) -> CaseRun:
     """Runs one case (vpprox_case --case --array --law); releases the GIL."""
 
 def _runSweep(config: str, sweep: str, outDir: str, jobs: int, overrides: List[str], quiet: bool) -> bool:
