@@ -48,10 +48,14 @@ if(VPPROX_BUILD_TESTS)
              "VPPROX_REFERENCE_EXE=$<TARGET_FILE:vpprox_python_reference>" "PYTHONDONTWRITEBYTECODE=1")
   if(VPPROX_SANITIZE MATCHES "address")
     # An instrumented extension in an uninstrumented interpreter: the ASan runtime must be loaded
-    # first (docs/python.md). CPython's own allocations are not leaks of ours: leak checking off.
+    # first (docs/python.md), and libstdc++ with it: python3 does not link libstdc++, and ASan's
+    # __cxa_throw interceptor, set up at start, aborts on the first C++ exception without it.
+    # CPython's own allocations are not leaks of ours: leak checking off.
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND _pyenv "LD_PRELOAD=${_asan}" "ASAN_OPTIONS=detect_leaks=0")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE _stdcxx
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _pyenv "LD_PRELOAD=${_asan}:${_stdcxx}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
   add_test(NAME python_pytest
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/tests/run_pytest.py

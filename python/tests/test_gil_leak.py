@@ -7,8 +7,13 @@ import threading
 import time
 
 import numpy as np
+import pytest
 
 import visp_proximity as vp
+
+# Under AddressSanitizer (the runtime preloaded, docs/python.md) freed blocks wait in its quarantine:
+# the RSS then grows with every allocation, leaked or not, and measures nothing.
+UNDER_ASAN = "libasan" in os.environ.get("LD_PRELOAD", "")
 
 
 def rss_kib():
@@ -62,6 +67,7 @@ def test_two_runs_overlap():
     assert max(a0, b0) < min(a1, b1), spans
 
 
+@pytest.mark.skipif(UNDER_ASAN, reason="AddressSanitizer's quarantine grows the RSS: the Release build measures it")
 def test_no_leak_over_a_long_loop():
     a = vp.ProximityArray.paperRedundant()
     task = vp.ServoProximity(a)

@@ -16,7 +16,9 @@ set(_vpprox_py_env "")
 if(VPPROX_BUILD_PYTHON AND VPPROX_SANITIZE MATCHES "address")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan
                   OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(_vpprox_py_env "LD_PRELOAD=${_asan};ASAN_OPTIONS=detect_leaks=0")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE _stdcxx
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(_vpprox_py_env "LD_PRELOAD=${_asan}:${_stdcxx};ASAN_OPTIONS=detect_leaks=0")
 endif()
 function(vpprox_install_test name mode)
   add_test(NAME ${name}
