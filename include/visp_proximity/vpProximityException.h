@@ -28,7 +28,8 @@ public:
     noIntersection,        //!< a sensor ray does not hit the plane
     axisNotUnit,           //!< a sensor axis n_S is not a unit vector
     noFacingPlane,         //!< the sensor axes cannot all face one plane (0 in the convex hull of the axes)
-    nonFinite              //!< a computed quantity (l, e, the velocity) is not finite although its inputs are: overflow
+    nonFinite,             //!< a computed quantity (l, e, the velocity) is not finite although its inputs are: overflow
+    unidentifiable         //!< a calibration plan whose Jacobian is rank deficient: a parameter combination is unobservable
   };
   /*! An error of code \p errorCode (an errorCodeEnum) with the message \p msg. */
   vpProximityException(int errorCode, const std::string &msg) : vpException(errorCode, msg) {}

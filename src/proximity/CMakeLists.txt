@@ -11,6 +11,7 @@ add_library(proximity
   vpProximityPlaneEstimator.cpp
   vpProximityCertificate.cpp
   vpProximityPlaneDynamics.cpp
+  vpProximityCalibration.cpp
 )
 add_library(visp_proximity::proximity ALIAS proximity)
 set_target_properties(proximity PROPERTIES OUTPUT_NAME visp_proximity EXPORT_NAME proximity
