@@ -26,6 +26,11 @@ add_executable(vpprox_domain vpprox_domain.cpp)
 target_link_libraries(vpprox_domain PRIVATE casestudy CLI11::CLI11)
 vpprox_set_warnings(vpprox_domain)
 
+# vpprox_calibrate: calibration plans, their execution on the simulated Panda, solves of recorded logs.
+add_executable(vpprox_calibrate vpprox_calibrate.cpp)
+target_link_libraries(vpprox_calibrate PRIVATE casestudy CLI11::CLI11)
+vpprox_set_warnings(vpprox_calibrate)
+
 # Example (issue 17, item 4): the proximity servo loop against vpRobot, on the simulated Panda (and
 # on vpRobotFranka where ViSP has libfranka). Built with the project; installed as a source example
 # (by the top-level CMakeLists.txt, also without the tools).
@@ -34,4 +39,4 @@ target_link_libraries(servo_on_robot PRIVATE proximity sim)
 vpprox_set_warnings(servo_on_robot)
 
 # Installed tools, with the configuration and the scripts beside the data (README, "Installing").
-install(TARGETS vpprox_case vpprox_stability_map vpprox_sweep vpprox_domain RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS vpprox_case vpprox_stability_map vpprox_sweep vpprox_domain vpprox_calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

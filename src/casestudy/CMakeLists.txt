@@ -18,6 +18,7 @@ add_library(casestudy STATIC
   vpSweepFile.cpp
   vpSweepRows.cpp
   vpSchemaDoc.cpp
+  vpCaseCalibration.cpp
 )
 target_include_directories(casestudy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenSSL's libcrypto: SHA-256 of the sweeps' inputs and rows (provenance, checksums).
