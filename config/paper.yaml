@@ -75,6 +75,10 @@ arrays:
 #   name: name, 1 to 64 characters among a-z 0-9 _ -; required. short name, unique, used in output
 #       names
 #   description: a text of 1 to 500 characters; optional. one sentence
+#   estimated_array_file: a text of 1 to 4096 characters; a readable file whose arrays are arrays of
+#       this configuration with the same sensor count and C; optional. an arrays file (the format of
+#       arrays:, e.g. vpprox_calibrate's calibrated_array.yaml), relative to the working directory:
+#       its arrays are this case's estimated models, in place of model_errors for them
 #   normal_error_deg: number, in (-90, 90); deg; default 0. theta: the error on n^_T, a rotation
 #       R_z(theta) about z_E (Section IV-B)
 #   normal_estimate: name, one of rotated_true, fixed_desired, fixed_in_base, fitted; default

@@ -373,6 +373,34 @@ CaseSchema makeSchema()
     e.set = [](vpCaseConfig &c, const Value &v, const Where &w) { caseOf(c, w).description = v.s; };
     s.add(e);
   }
+  {
+    E e = E::make("cases[].estimated_array_file", Kind::text);
+    e.maxLen = 4096;
+    e.required = false;
+    e.doc = "an arrays file (the format of arrays:, e.g. vpprox_calibrate's calibrated_array.yaml), relative to the "
+            "working directory: its arrays are this case's estimated models, in place of model_errors for them";
+    e.allowedDoc = "a readable file whose arrays are arrays of this configuration with the same sensor count and C";
+    e.set = [](vpCaseConfig &c, const Value &v, const Where &w) {
+      std::vector<vpCaseArrayConfig> arrays;
+      try {
+        arrays = vpLoadArraysFile(v.s);
+      } catch (const vpConfigError &ex) {
+        w.fail("'" + printable(v.s) + "': " + ex.what());
+      }
+      for (const vpCaseArrayConfig &a : arrays) {
+        const auto it = std::find_if(c.arrays.begin(), c.arrays.end(), [&](const vpCaseArrayConfig &b) { return b.name == a.name; });
+        if (it == c.arrays.end()) w.fail("'" + printable(v.s) + "': array '" + a.name + "' is not an array of this configuration");
+        if (it->sensors.size() != a.sensors.size())
+          w.fail("'" + printable(v.s) + "': array '" + a.name + "' has " + std::to_string(a.sensors.size()) + " sensors, " +
+                 std::to_string(it->sensors.size()) + " expected (arrays." + a.name + ".sensors)");
+        if (!a.C.empty() && !it->C.empty() && a.C != it->C)
+          w.fail("'" + printable(v.s) + "': array '" + a.name + "' has another C than arrays." + a.name + ".C");
+      }
+      caseOf(c, w).estimated_array_file = v.s;
+      caseOf(c, w).estimated_arrays = arrays;
+    };
+    s.add(e);
+  }
   s.add(number("cases[].normal_error_deg", open(-90.0, 90.0), "deg",
                "theta: the error on n^_T, a rotation R_z(theta) about z_E (Section IV-B)",
                [](vpCaseConfig &c, const Where &w) -> double & { return caseOf(c, w).normal_error_deg; }))
@@ -610,6 +638,9 @@ vpCaseModelError vpCaseDefinition::modelError(const std::string &arrayName, std:
 
 std::vector<vpCaseSensorExtrinsics> vpCaseDefinition::estimatedExtrinsics(const vpCaseArrayConfig &array) const
 {
+  for (const vpCaseArrayConfig &a : estimated_arrays)
+    if (a.name == array.name)
+      return a.sensors;
   const vpCaseModelError e = modelError(array.name, array.sensors.size());
   std::vector<vpCaseSensorExtrinsics> out = array.sensors;
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -858,6 +889,33 @@ void applyOverrides(vpCaseConfig &cfg, const std::vector<std::string> &assignmen
   if (ov.size() == cfg.overrides.size())
     return;
   cfg = buildConfig(cfg.source_text, cfg.source_name, ov);
+}
+
+std::vector<vpCaseArrayConfig> vpLoadArraysFile(const std::string &path)
+{
+  // The arrays keys of the configuration's own schema: one source for the format.
+  static const CaseSchema sub = [] {
+    CaseSchema s;
+    s.fileDoc = "an arrays file";
+    for (const E &e : caseSchema().entries)
+      if (e.path == "arrays" || e.path.rfind("arrays.", 0) == 0) s.add(e);
+    return s;
+  }();
+  try {
+    const std::string text = readTextFile(path);
+    const YAML::Node doc = parseYaml(text, path);
+    const Reader R(path, {});
+    vpCaseConfig tmp;
+    tmp.source_name = path;
+    try {
+      sub.load(R, doc, tmp);
+    } catch (const YAML::Exception &e) {
+      throw vpConfigError(path + ": YAML error: " + e.msg);
+    }
+    return tmp.arrays;
+  } catch (const vpYamlSchema::Error &e) {
+    throw vpConfigError(e.what());
+  }
 }
 
 std::string vpCaseConfigSchemaMarkdown() { return caseSchema().markdown(); }

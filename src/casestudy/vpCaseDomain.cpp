@@ -364,6 +364,11 @@ vpProximityCertificate::Problem vpCaseCertificateProblem(const vpCaseConfig &cfg
   pb.lambda = cfg.control.lambda;
   pb.desiredDistance = cfg.desired_distance_m;
   pb.maxRange = cfg.sensors.max_range_m;
+  for (const vpCaseArrayConfig &ea : c.estimated_arrays)
+    if (ea.name == arrayName)
+      throw vpConfigError(cfg.source_name + ": key 'cases[id=" + std::to_string(caseId) + "].estimated_array_file': the "
+                          "certificate takes the model errors as offsets and scales (model_errors), not an estimated "
+                          "array file (array '" + arrayName + "')");
   const vpCaseModelError me = c.modelError(arrayName, a.sensors.size());
   double amax = 0.0;
   for (double o : me.alpha_offset_deg) amax = std::max(amax, std::fabs(o));

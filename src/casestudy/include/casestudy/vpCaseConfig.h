@@ -91,6 +91,10 @@ struct vpCaseDefinition {
   vpNormalEstimate normal_estimate{vpNormalEstimate::rotatedTrue};
   /*! Per array name; an array not listed has an exact estimated model. */
   std::vector<std::pair<std::string, vpCaseModelError>> model_errors;
+  /*! Key estimated_array_file: an arrays file whose arrays are this case's estimated models (in place
+      of model_errors for them); empty when not given. */
+  std::string estimated_array_file;
+  std::vector<vpCaseArrayConfig> estimated_arrays;  //!< the arrays read from estimated_array_file
 
   /*! The model error of array \p arrayName (an exact one if not listed). */
   vpCaseModelError modelError(const std::string &arrayName, std::size_t nSensors) const;
@@ -195,6 +199,11 @@ struct vpCaseConfig {
   /*! \throw vpConfigError if there is no case \p id. */
   const vpCaseDefinition &caseById(int id) const;
 };
+
+/*! Reads an arrays file (the `arrays:` section of a configuration alone, e.g. vpprox_calibrate's
+    calibrated_array.yaml) with the configuration's own keys and checks. \throw vpConfigError naming
+    the file, the key and what is allowed. */
+std::vector<vpCaseArrayConfig> vpLoadArraysFile(const std::string &path);
 
 /*! Loads and validates \p path. \throw vpConfigError (unreadable file, YAML syntax error with its
     line, wrong type, value out of range, missing or unknown key). */
