@@ -27,6 +27,10 @@ add_test(NAME spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_spdx.sh
 add_test(NAME domain_smoke COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_domain_smoke.sh $<TARGET_FILE:vpprox_domain>
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(domain_smoke PROPERTIES TIMEOUT 300)
+# vpprox_calibrate end to end: plan, run, the calibrated array in vpprox_case, solve, refusals.
+add_test(NAME calibrate_smoke COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_calibrate_smoke.sh
+         $<TARGET_FILE:vpprox_calibrate> $<TARGET_FILE:vpprox_case> ${PROJECT_SOURCE_DIR})
+set_tests_properties(calibrate_smoke PROPERTIES TIMEOUT 300)
 add_test(NAME update_schema_docs COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_update_schema_docs.sh
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_subdirectory(install)

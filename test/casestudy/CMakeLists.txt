@@ -49,3 +49,6 @@ vpprox_add_gtest(test_casestudy_dynamics TIMEOUT 300 SOURCES test_dynamics.cpp L
 # vpprox_domain's engine: the domain file, the certificate problem of a case, certificates against
 # the reduced dynamics and the kinematic plant started inside them.
 vpprox_add_gtest(test_casestudy_domain TIMEOUT 300 SOURCES test_domain.cpp LIBS casestudy)
+# The calibration (vpprox_calibrate's engine): the calibrated array file's round trip, the
+# estimated_array_file key's and the plan file's refusals, the shipped plan on the simulated Panda.
+vpprox_add_gtest(test_casestudy_calibration TIMEOUT 120 SOURCES test_calibration.cpp LIBS casestudy)
