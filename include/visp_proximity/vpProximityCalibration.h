@@ -39,7 +39,7 @@ struct vpProximityCalibrationPlane {
   Model (eq. (8) for any layout): sensor i has origin S_i and unit axis n_Si in F_E and reads
   delta_ki at sample k; the point it sees is, in F_F, with (R_k, t_k) = fMe_k and b_i the range
   offset (0 unless estimated),
-  \f[ x_{ki} = R_k \left(S_i + (\delta_{ki} + b_i)\, n_{S_i}\right) + t_k ,\f]
+      x_ki = R_k (S_i + (delta_ki + b_i) n_Si) + t_k   (eq. (8)'s m_Si = S_i + delta_i n_Si, in F_F),
   and it lies on plane p = p(k): n_p . x_ki + D_p = 0. The residual is this point-on-plane distance,
   either as it is (POINT_TO_PLANE, metres normal to the plane) or measured along the ray (RANGE, the
   default): divided by the incidence c_ki = -n_p . R_k n_Si > 0, it equals the predicted minus the
