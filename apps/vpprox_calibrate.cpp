@@ -94,7 +94,7 @@ int main(int argc, char **argv)
     const vpOutputLock lock(output);
     vpWriteCalibrationOutputs(output, cfg, out);
     std::cerr << "vpprox_calibrate: residual RMS " << out.result.residualRms * 1e3 << " mm over " << out.samples.size()
-              << " poses; wrote " << output << "/calibrated_array.yaml, report.md, samples.csv\n";
+              << " poses; wrote " << output << "/calibrated_array.yaml, report.md, samples.csv" << (out.hasTruth ? ", summary.csv" : "") << "\n";
   } catch (const vpConfigError &ex) {
     std::cerr << "vpprox_calibrate: " << ex.what() << "\n";
     return 2;

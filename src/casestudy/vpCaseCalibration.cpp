@@ -542,6 +542,31 @@ void vpWriteCalibrationOutputs(const std::string &dir, const vpCaseConfig &cfg, 
     const double ang = std::acos(std::min(1.0, vpColVector::dotProd(r.planes[0].normal, out.truePlane.normal))) / kDeg;
     os << "\nPlane: normal error " << fix(ang, 3) << " deg, offset error " << fix((r.planes[0].offset - out.truePlane.offset) * 1e3, 3) << " mm.\n";
   }
+  if (out.hasTruth) {
+    // One row of numbers against the truth (the study of docs/calibration.md reads it).
+    double ea = 0.0, er = 0.0, ed = 0.0, sa = 0.0, sr = 0.0, sd = 0.0;
+    for (std::size_t i = 0; i < out.calibrated.size(); ++i) {
+      ea = std::max(ea, std::fabs(out.calibrated[i].alpha - out.truth[i].alpha) / kDeg);
+      er = std::max(er, std::fabs(out.calibrated[i].r - out.truth[i].r));
+      ed = std::max(ed, std::fabs(out.calibrated[i].d - out.truth[i].d));
+    }
+    for (std::size_t k = 0; k < r.names.size(); ++k) {
+      const double sdev = r.stdDev[static_cast<unsigned int>(k)];
+      if (r.names[k].rfind("alpha_", 0) == 0) sa = std::max(sa, sdev / kDeg);
+      if (r.names[k].rfind("r_", 0) == 0) sr = std::max(sr, sdev);
+      if (r.names[k].rfind("d_", 0) == 0) sd = std::max(sd, sdev);
+    }
+    const double ang = std::acos(std::min(1.0, vpColVector::dotProd(r.planes[0].normal, out.truePlane.normal))) / kDeg;
+    std::ostringstream cs;
+    cs << "array,poses,residual_rms_m,sigma_m,max_alpha_error_deg,max_r_error_m,max_d_error_m,max_alpha_std_deg,max_r_std_m,"
+          "max_d_std_m,plane_normal_error_deg,plane_offset_error_m\n"
+       << out.arrayName << "," << out.samples.size() << "," << num(r.residualRms) << "," << num(r.sigma) << "," << num(ea) << ","
+       << num(er) << "," << num(ed) << "," << num(sa) << "," << num(sr) << "," << num(sd) << "," << num(ang) << ","
+       << num(std::fabs(r.planes[0].offset - out.truePlane.offset)) << "\n";
+    vpAtomicFile f(dir + "/summary.csv");
+    f.write(cs.str());
+    f.commit();
+  }
   {
     vpAtomicFile f(dir + "/report.md");
     f.write(os.str());

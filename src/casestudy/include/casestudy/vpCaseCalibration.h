@@ -82,5 +82,6 @@ vpCalibrationOutcome vpSolveCalibration(const vpCaseConfig &cfg, const vpCalibra
 /*! The calibrated array file: `arrays: <name>: {sensors: [...], C: ...}` in the configuration's
     format (readable by cases[].estimated_array_file). */
 std::string vpCalibratedArrayYaml(const vpCaseConfig &cfg, const vpCalibrationOutcome &out);
-/*! Writes <dir>/calibrated_array.yaml, report.md and samples.csv atomically. \throw vpWriteError. */
+/*! Writes <dir>/calibrated_array.yaml, report.md, samples.csv and, against a truth (run), summary.csv
+    (one row: the largest errors and standard deviations) atomically. \throw vpWriteError. */
 void vpWriteCalibrationOutputs(const std::string &dir, const vpCaseConfig &cfg, const vpCalibrationOutcome &out);
