@@ -226,12 +226,12 @@ std::vector<vpCaseSensorExtrinsics> ringsToConfig(const std::vector<vpRingExtrin
   return out;
 }
 
-// The ring parameters nearest a general sensor: alpha from the axis' projection on x-y, r the
-// origin's component along it, d its z.
-vpCaseSensorExtrinsics nearestRing(const vpThinFieldSensor &s, int ring)
+// The ring parameters nearest a general sensor: alpha from the axis' projection on x-y (on the
+// 2 pi branch of the configured \p alphaRef), r the origin's component along it, d its z.
+vpCaseSensorExtrinsics nearestRing(const vpThinFieldSensor &s, int ring, double alphaRef)
 {
   const vpColVector &n = s.getAxis(), &S = s.getOrigin();
-  const double alpha = std::atan2(n[1], n[0]);
+  const double alpha = alphaRef + std::remainder(std::atan2(n[1], n[0]) - alphaRef, 2.0 * M_PI);
   return {S[0] * std::cos(alpha) + S[1] * std::sin(alpha), S[2], alpha, ring};
 }
 }  // namespace
@@ -359,7 +359,7 @@ vpCalibrationOutcome solveFrom(const vpCaseConfig &cfg, const vpCalibrationPlan 
   const vpCaseArrayConfig &a = cfg.array(plan.array);
   out.initial = cfg.caseById(plan.caseId).estimatedExtrinsics(a);
   if (plan.general)
-    for (std::size_t i = 0; i < out.result.sensors.size(); ++i) out.calibrated.push_back(nearestRing(out.result.sensors[i], a.sensors[i].ring));
+    for (std::size_t i = 0; i < out.result.sensors.size(); ++i) out.calibrated.push_back(nearestRing(out.result.sensors[i], a.sensors[i].ring, a.sensors[i].alpha));
   else
     out.calibrated = ringsToConfig(out.result.rings, a);
   calib.calibratedArray(out.result);  // refuses an estimate that is not a valid array
@@ -543,10 +543,11 @@ void vpWriteCalibrationOutputs(const std::string &dir, const vpCaseConfig &cfg, 
     os << "\nPlane: normal error " << fix(ang, 3) << " deg, offset error " << fix((r.planes[0].offset - out.truePlane.offset) * 1e3, 3) << " mm.\n";
   }
   if (out.hasTruth) {
-    // One row of numbers against the truth (the study of docs/calibration.md reads it).
+    // One row of numbers against the truth (the study of docs/calibration.md reads it); the GENERAL
+    // model's errors are those of its nearest rings, its ring std devs 0 (not parameters of it).
     double ea = 0.0, er = 0.0, ed = 0.0, sa = 0.0, sr = 0.0, sd = 0.0;
     for (std::size_t i = 0; i < out.calibrated.size(); ++i) {
-      ea = std::max(ea, std::fabs(out.calibrated[i].alpha - out.truth[i].alpha) / kDeg);
+      ea = std::max(ea, std::fabs(std::remainder(out.calibrated[i].alpha - out.truth[i].alpha, 2.0 * M_PI)) / kDeg);
       er = std::max(er, std::fabs(out.calibrated[i].r - out.truth[i].r));
       ed = std::max(ed, std::fabs(out.calibrated[i].d - out.truth[i].d));
     }

@@ -11,6 +11,7 @@
 
 #include <casestudy/vpCaseCalibration.h>
 #include <casestudy/vpCaseConfig.h>
+#include <casestudy/vpCaseDomain.h>
 #include <casestudy/vpCaseScene.h>
 
 #include "vpTestTempDir.h"
@@ -107,6 +108,23 @@ TEST(Calibration, EstimatedArrayFileIsValidatedAsAnyInput)
                             "      - [1, 1, -1, -1]\n      - [1, 1, 1, 1]\n");
   m = refusal(cfg, key + (dir / "c.yaml").string());
   EXPECT_NE(m.find("another C"), std::string::npos) << m;
+}
+
+// The certificate takes a case's model errors as offsets and scales: it refuses an estimated array
+// file for the array it certifies, naming the key, and still serves the other array.
+TEST(Calibration, CertificateRefusesAnEstimatedArrayFile)
+{
+  const TempDir dir("calibration", "certificate");
+  vpCaseConfig cfg = loadCaseConfig(kConfig);
+  writeFile(dir / "a.yaml", vpCalibratedArrayYaml(cfg, fakeOutcome(cfg)));
+  applyOverrides(cfg, {"cases[id=3].estimated_array_file=" + (dir / "a.yaml").string()});
+  try {
+    vpCaseCertificateProblem(cfg, 3, "redundant", vpCaseLaw::classical);
+    ADD_FAILURE() << "no refusal";
+  } catch (const vpConfigError &e) {
+    EXPECT_NE(std::string(e.what()).find("estimated_array_file"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(vpCaseCertificateProblem(cfg, 3, "minimal", vpCaseLaw::classical));
 }
 
 TEST(Calibration, PlanFileSchemaRefusesNamingTheKey)
