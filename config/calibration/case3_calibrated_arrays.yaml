@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
 # Calibrated arrays of config/paper.yaml (Table I) from case III's model: the arrays: of
 #   vpprox_calibrate run -c config/paper.yaml -s config/calibration/case3_minimal.yaml -o <dir>
 #   vpprox_calibrate run -c config/paper.yaml -s config/calibration/case3_redundant.yaml -o <dir>
