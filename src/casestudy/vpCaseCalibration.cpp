@@ -140,6 +140,15 @@ PlanSchema makeSchema()
     s.add(e);
   }
   {
+    E e = entry("calibration.pose_noise.joint_rad", Kind::number,
+                "uniform in [-a, a] on each joint angle the kinematics reads (encoder noise): fMe = FK(q + noise)");
+    e.range = vpYamlSchema::closed(0.0, 0.1);
+    e.unit = "rad";
+    e.optional("0");
+    e.set = [](PlanLoad &l, const Value &v, const Where &) { l.plan.poseNoiseJoint = v.x; };
+    s.add(e);
+  }
+  {
     E e = entry("calibration.seed", Kind::integer, "seed of the pose noise (the readings' noise is sensors.seed of -c)");
     e.lo = 0;
     e.hi = 4294967295LL;
@@ -398,6 +407,11 @@ vpCalibrationOutcome vpRunCalibration(const vpCaseConfig &cfg, const vpCalibrati
     vpProximityCalibrationSample s;
     sim.get_fMe(s.fMe);
     s.delta = *m;
+    if (plan.poseNoiseJoint > 0.0) {  // the kinematics of what the encoders read
+      vpColVector qn = q;
+      for (unsigned int j = 0; j < 7; ++j) qn[j] += plan.poseNoiseJoint * U(rng);
+      s.fMe = scene.model().get_fMflange(qn) * scene.flMe();
+    }
     if (plan.poseNoiseTranslation > 0.0 || plan.poseNoiseRotationDeg > 0.0) {
       vpColVector v(6);
       for (unsigned int j = 0; j < 3; ++j) v[j] = plan.poseNoiseTranslation * U(rng);

@@ -27,6 +27,7 @@ struct vpCalibrationPlan {
   std::vector<std::string> fixed;   //!< calibration.fixed
   double poseNoiseTranslation{0.0}; //!< calibration.pose_noise.translation_m (uniform per axis)
   double poseNoiseRotationDeg{0.0}; //!< calibration.pose_noise.rotation_deg (uniform per axis, exp map)
+  double poseNoiseJoint{0.0};       //!< calibration.pose_noise.joint_rad (uniform per joint, before the kinematics)
   unsigned int seed{1};             //!< calibration.seed (the pose noise; the readings' noise is sensors.seed)
   std::vector<std::vector<double>> q;  //!< calibration.poses[].q_rad
 };
