@@ -78,7 +78,7 @@ struct vpProximityCalibrationPlane {
   badDimension (sizes: readings not N, plane index out of range, fewer residuals than parameters),
   nonFinite (a NaN or infinite pose, reading or initial value), noIntersection (a missing reading: not
   finite or negative, the sensor did not hit), badParameter (an unknown name in Options::fixed, an
-  initial normal not unit), sensorNotFacing (a ray at more than 85 deg from the plane's normal at the
+  initial normal not unit, a rotation of fMe not orthonormal to 1e-6), sensorNotFacing (a ray at more than 85 deg from the plane's normal at the
   initial guess), unidentifiable (above).
 
   \code
