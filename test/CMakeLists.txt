@@ -21,7 +21,7 @@ add_subdirectory(sim)
 add_subdirectory(casestudy)
 # The SPDX line of the LICENSE in every source file (issue 19).
 add_test(NAME spdx_lines COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_spdx.sh ${PROJECT_SOURCE_DIR})
-# scripts/update_schema_docs.sh regenerates the schema-generated texts (README tables, fuzz
+# scripts/update_schema_docs.sh regenerates the schema-generated texts (docs/configuration.md tables, fuzz
 # dictionary, paper.yaml's key comments) on a copy: unchanged when current, rewritten when stale.
 # vpprox_domain end to end on a small domain file, its maps and its first refusals.
 add_test(NAME domain_smoke COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_domain_smoke.sh $<TARGET_FILE:vpprox_domain>
@@ -44,6 +44,13 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME scripts_plot_results COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_plot_results.py)
   set_tests_properties(scripts_plot_results PROPERTIES TIMEOUT 600)
+  # scripts/plot_sweep.py on a small sweep made by the built vpprox_sweep (its points.csv as it is
+  # today), with the axis labels and the title read from the schema comments and the sweep.
+  if(TARGET vpprox_sweep)
+    add_test(NAME scripts_plot_sweep COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_plot_sweep.py
+             $<TARGET_FILE:vpprox_sweep>)
+    set_tests_properties(scripts_plot_sweep PROPERTIES TIMEOUT 600)
+  endif()
 endif()
 # vpprox_sweep beyond one machine (issue 18): mpirun -np 1, 2, 3 and three merged shards give the
 # --jobs 1 bytes; a rank killed mid-sweep keeps the finished point-runs and the rerun resumes them.
