@@ -205,6 +205,26 @@ vpSweepProvenance vpSweepProvenanceOf(const vpSweepSpec &spec, const vpCaseConfi
     }
     p.inputs.push_back({"robot", f, hash});
   }
+  // The estimated-array files of the cases (cases[].estimated_array_file, after --set) and of every
+  // value of an axis that sets one: their content is an input of every run that uses them.
+  std::vector<std::string> arrays;
+  for (const vpCaseDefinition &c : cfg.cases)
+    if (!c.estimated_array_file.empty() &&
+        std::find(arrays.begin(), arrays.end(), c.estimated_array_file) == arrays.end())
+      arrays.push_back(c.estimated_array_file);
+  for (const vpSweepAxis &a : spec.axes)
+    if (a.key.size() > 21 && a.key.compare(a.key.size() - 21, 21, ".estimated_array_file") == 0)
+      for (const std::string &v : a.values)
+        if (std::find(arrays.begin(), arrays.end(), v) == arrays.end()) arrays.push_back(v);
+  for (const std::string &f : arrays) {
+    std::string hash;
+    try {
+      hash = sha256Hex(readTextFile(f));
+    } catch (const vpYamlSchema::Error &) {
+      hash = "unreadable";
+    }
+    p.inputs.push_back({"array", vpSweepInputName(f), hash});
+  }
   p.sets = cfg.overrides;
   std::string all = "vpprox_sweep fingerprint 2\n" + p.tool + "\n";
   for (const vpSweepInput &in : p.inputs) all += in.role + " " + in.sha256 + "\n";
@@ -222,7 +242,8 @@ std::string vpSweepProvenance::parts() const
     if (in.role == "robot") robots += in.sha256;
     else o += " " + in.role + "=" + in.sha256.substr(0, 16);
   for (const auto &kv : sets) setText += kv.first + std::string(1, '\0') + kv.second + "\n";
-  o += " robot=" + (inputs.size() == 3 ? robots.substr(0, 16) : sha256Hex(robots).substr(0, 16));
+  const auto nRobots = std::count_if(inputs.begin(), inputs.end(), [](const vpSweepInput &in) { return in.role == "robot"; });
+  o += " robot=" + (nRobots == 1 ? robots.substr(0, 16) : sha256Hex(robots).substr(0, 16));
   o += " sets=" + sha256Hex(setText).substr(0, 16);
   return o;
 }

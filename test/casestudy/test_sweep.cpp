@@ -739,6 +739,38 @@ TEST(Sweep, FingerprintCoversTheRobotDataFileContent)
             pb.substr(pb.find(" tool="), pb.find(" robot=") - pb.find(" tool=")));
 }
 
+// A case's estimated-array file (cases[].estimated_array_file) is an input by its content: another
+// content is another sweep (a resume or merge of the old rows is refused), and provenance.txt names it.
+TEST(Sweep, FingerprintCoversTheEstimatedArrayFileContent)
+{
+  const TempDir dir("array-file");
+  const vpCaseConfig cfg = loadCaseConfig(kConfig);
+  const vpSweepSpec spec = loadSweepFromString(kSmallGrid, "grid.yaml", cfg);
+  const std::string calibrated = std::string(VPPROX_SOURCE_DIR) + "/config/calibration/case3_calibrated_arrays.yaml";
+  const fs::path file = dir / "arrays.yaml";
+  writeText(file, readBytes(calibrated));
+  vpCaseConfig with = cfg;
+  applyOverride(with, "cases[id=3].estimated_array_file", file.string());
+  with.overrides = cfg.overrides;  // only the file's content can differ below
+  const vpSweepProvenance a = vpSweepProvenanceOf(spec, with);
+  ASSERT_EQ(a.inputs.size(), 4u);
+  EXPECT_EQ(a.inputs[3].role, "array");
+  EXPECT_EQ(a.inputs[3].name, "arrays.yaml");  // outside the repository: its name, never an absolute path
+  EXPECT_EQ(a.inputs[3].sha256, sha256Hex(readBytes(calibrated)));
+  EXPECT_NE(a.fingerprint, vpSweepProvenanceOf(spec, cfg).fingerprint);
+  // the same file, one digit changed: another fingerprint, and the parts name the array file
+  std::string text = readBytes(calibrated);
+  const std::size_t at = text.find_first_of("123456789", text.find("alpha_deg"));
+  ASSERT_NE(at, std::string::npos);
+  text[at] = text[at] == '9' ? '8' : static_cast<char>(text[at] + 1);
+  writeText(file, text);
+  const vpSweepProvenance b = vpSweepProvenanceOf(spec, with);
+  EXPECT_NE(a.fingerprint, b.fingerprint);
+  const std::string pa = a.parts(), pb = b.parts();
+  EXPECT_NE(pa.substr(pa.find(" array=")), pb.substr(pb.find(" array=")));
+  EXPECT_EQ(pa.substr(pa.find(" robot=")), pb.substr(pb.find(" robot=")));
+}
+
 TEST(Sweep, EditedJournalsAreRefusedNamingTheLine)
 {
   const TempDir dir("edited-journal");
