@@ -51,6 +51,10 @@ long frameSize(vpRobot::vpControlFrameType f) { return f == vpRobot::JOINT_STATE
 
 void bindScan(py::module_ &m)
 {
+  py::enum_<vpSimMountFrame>(m, "SimMountFrame", "The frame of the robot an array is fixed on.")
+      .value("EndEffector", vpSimMountFrame::EndEffector, "F_E (the case study's mount)")
+      .value("Tool", vpSimMountFrame::Tool, "the tool frame F_C = fMe eMc (set_eMc)")
+      .value("Flange", vpSimMountFrame::Flange, "the flange");
   py::enum_<vpSimRangeStatus>(m, "SimRangeStatus", "Result of one sensor's ray.")
       .value("Hit", vpSimRangeStatus::Hit, "the target is seen within the maximum range")
       .value("OutOfRange", vpSimRangeStatus::OutOfRange, "the target is on the ray, beyond the maximum range")
@@ -473,9 +477,13 @@ void bindSim(py::module_ &m)
       .def_readwrite("initialRx", &vpPandaPaperSceneParams::initialRx)
       .def_readwrite("initialRz", &vpPandaPaperSceneParams::initialRz)
       .def_readwrite("q0", &vpPandaPaperSceneParams::q0);
-  py::class_<vpPandaPaperScene>(m, "PandaPaperScene",
-                                "The set-up of Section IV on the simulated Panda: the array mount, the tilted board, "
-                                "the desired and initial poses.")
+  py::class_<vpPandaPaperScene> scene(m, "PandaPaperScene",
+                                      "The set-up of Section IV on the simulated Panda: the array mount, the tilted "
+                                      "board, the desired and initial poses.");
+  py::enum_<vpPandaPaperScene::Mount>(scene, "Mount", "Where setUp() mounts the array.")
+      .value("EndEffector", vpPandaPaperScene::Mount::EndEffector, "as F_E (set_flMe): the case study's mount")
+      .value("Tool", vpPandaPaperScene::Mount::Tool, "as the tool frame (set_eMc), F_E the flange: vpRobotFranka's");
+  scene
       .def(py::init<const vpPandaPaperSceneParams &>(), "params"_a = vpPandaPaperSceneParams())
       .def("getParams", &vpPandaPaperScene::getParams)
       .def("get_flMe", [](const vpPandaPaperScene &s) { return toNumpy(s.get_flMe()); })
@@ -491,8 +499,8 @@ void bindSim(py::module_ &m)
             return toNumpy(q);
           },
           "model"_a, "joints of the initial pose (inverse kinematics from q0), or None")
-      .def("setUp", &vpPandaPaperScene::setUp, "robot"_a,
-           "Mounts the array, places the board and the arm at the initial joints.");
+      .def("setUp", &vpPandaPaperScene::setUp, "robot"_a, "mount"_a = vpPandaPaperScene::Mount::EndEffector,
+           "Mounts the array (as F_E, or as the tool frame), places the board and the arm at the initial joints.");
 
   // ---- vpSimProximitySensors ----
   bindScan(m);
@@ -503,7 +511,8 @@ void bindSim(py::module_ &m)
       .def_readwrite("seed", &vpSimProximitySensorsParams::seed)
       .def_readwrite("samplingPeriod", &vpSimProximitySensorsParams::samplingPeriod, "s; 0 = every update()")
       .def_readwrite("latency", &vpSimProximitySensorsParams::latency, "s")
-      .def_readwrite("searchLength", &vpSimProximitySensorsParams::searchLength, "m, > maxRange");
+      .def_readwrite("searchLength", &vpSimProximitySensorsParams::searchLength, "m, > maxRange")
+      .def_readwrite("mount", &vpSimProximitySensorsParams::mount, "the frame the array's sensors are given in");
   py::class_<vpSimProximitySensors>(m, "SimProximitySensors",
                                     "The true array simulated by one closest-hit ray per sensor from S_i along n_Si.")
       .def(py::init<const vpProximityArray &, const vpSimProximitySensorsParams &>(), "trueArray"_a,

@@ -113,6 +113,22 @@ class PandaModel:
 
 class PandaPaperScene:
     """The set-up of Section IV on the simulated Panda: the array mount, the tilted board, the desired and initial poses."""
+    class Mount:
+        """Where setUp() mounts the array.
+        
+        Members:
+        
+          EndEffector : as F_E (set_flMe): the case study's mount
+        
+          Tool : as the tool frame (set_eMc), F_E the flange: vpRobotFranka's"""
+        EndEffector: ClassVar[Mount]
+        Tool: ClassVar[Mount]
+        def __init__(self, value: int) -> None: ...
+        def __int__(self) -> int: ...
+        @property
+        def name(self) -> str: ...
+        @property
+        def value(self) -> int: ...
     def __init__(self, params: PandaPaperSceneParams = ...) -> None:
         ...
     def getBoard(self) -> SimBoard:
@@ -129,8 +145,8 @@ class PandaPaperScene:
         ...
     def initialJoints(self, model: PandaModel) -> Any:
         """joints of the initial pose (inverse kinematics from q0), or None"""
-    def setUp(self, robot: RobotPandaSim) -> None:
-        """Mounts the array, places the board and the arm at the initial joints."""
+    def setUp(self, robot: RobotPandaSim, mount: PandaPaperScene.Mount = ...) -> None:
+        """Mounts the array (as F_E, or as the tool frame), places the board and the arm at the initial joints."""
 
 class PandaPaperSceneParams:
     """The scene's numbers (SI, angles in rad), config/paper.yaml's by default."""
@@ -1085,6 +1101,26 @@ class SimKinematicEndEffector(SimSensorPlatform):
     def step(self, n: int = ...) -> None:
         ...
 
+class SimMountFrame:
+    """The frame of the robot an array is fixed on.
+    
+    Members:
+    
+      EndEffector : F_E (the case study's mount)
+    
+      Tool : the tool frame F_C = fMe eMc (set_eMc)
+    
+      Flange : the flange"""
+    EndEffector: ClassVar[SimMountFrame]
+    Tool: ClassVar[SimMountFrame]
+    Flange: ClassVar[SimMountFrame]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
 class SimProximityScan:
     """Readings of all sensors sampled at one instant, with the rays in F_0."""
     def allHit(self) -> bool:
@@ -1147,6 +1183,11 @@ class SimProximitySensorsParams:
         """m"""
     @maxRange.setter
     def maxRange(self, value: float) -> None: ...
+    @property
+    def mount(self) -> SimMountFrame:
+        """the frame the array's sensors are given in"""
+    @mount.setter
+    def mount(self, value: SimMountFrame) -> None: ...
     @property
     def noiseAmplitude(self) -> float:
         """a (m): U[-a, a] noise"""

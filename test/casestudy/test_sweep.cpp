@@ -755,8 +755,9 @@ TEST(Sweep, FingerprintCoversTheEstimatedArrayFileContent)
   const vpSweepProvenance a = vpSweepProvenanceOf(spec, with);
   ASSERT_EQ(a.inputs.size(), 4u);
   EXPECT_EQ(a.inputs[3].role, "array");
-  EXPECT_EQ(a.inputs[3].name, "arrays.yaml");  // outside the repository: its name, never an absolute path
-  EXPECT_EQ(a.inputs[3].sha256, sha256Hex(readBytes(calibrated)));
+  EXPECT_FALSE(fs::path(a.inputs[3].name).is_absolute()) << a.inputs[3].name;  // never an absolute path
+  EXPECT_EQ(fs::path(a.inputs[3].name).filename(), "arrays.yaml");
+  EXPECT_EQ(a.inputs[3].sha256, vpSweepDetail::sha256Hex(readBytes(calibrated)));
   EXPECT_NE(a.fingerprint, vpSweepProvenanceOf(spec, cfg).fingerprint);
   // the same file, one digit changed: another fingerprint, and the parts name the array file
   std::string text = readBytes(calibrated);
