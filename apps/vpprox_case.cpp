@@ -24,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -33,6 +34,8 @@
 
 #include <casestudy/vpCaseConfig.h>
 #include <casestudy/vpCaseRunner.h>
+#include <casestudy/vpCaseScene.h>
+#include <casestudy/vpCaseSetup.h>
 #include <casestudy/vpClosedLoop.h>
 #include <casestudy/vpOutputFile.h>
 #include <casestudy/vpPackagePaths.h>
@@ -285,17 +288,26 @@ int main(int argc, char **argv)
     return kExitBadInput;
   }
 
-  // 1. Every run is set up once without output (inverse kinematics of the initial pose, initial
-  //    readings): a run that would be refused stops the invocation before anything is written.
+  // 1. Every run is set up once (vpCaseSetup: arrays, scene; one model load and one inverse
+  //    kinematics for the configuration, shared) and its loop built and validated without output
+  //    (the initial readings): a run that would be refused stops the invocation before anything is
+  //    written. The validated loops are the ones that run, their outputs attached in step 3.
+  const auto shared = std::make_shared<const vpCaseConfig>(cfg);
+  std::shared_ptr<const vpCaseScene> scene;
+  try {
+    scene = vpCaseSetup::makeScene(*shared, *parsePlantKind(plant));
+  } catch (const std::exception &) {
+    // Left null: each run's set-up builds its own scene and reports the error as its own.
+  }
+  std::vector<std::unique_ptr<const vpCaseSetup>> setups(specs.size());
+  std::vector<std::unique_ptr<vpClosedLoop>> loops(specs.size());
   std::vector<std::string> refused(specs.size());
   std::vector<Failure> setupFailure(specs.size(), Failure::none);
   forEachOnPool(specs.size(), jobs, [&](std::size_t i) {
-    vpRunSpec dry = specs[i];
-    dry.csvPath.clear();
-    dry.snapshotPrefix.clear();
-    dry.videoPath.clear();
+    const vpRunSpec &s = specs[i];
     try {
-      const vpClosedLoop loop(cfg, dry);
+      setups[i] = std::make_unique<const vpCaseSetup>(shared, s.caseId, s.array, s.law, s.plant, scene);
+      loops[i] = std::make_unique<vpClosedLoop>(*setups[i], s);
     } catch (const vpConfigError &ex) {
       refused[i] = ex.what();
       setupFailure[i] = Failure::badInput;
@@ -352,7 +364,11 @@ int main(int argc, char **argv)
   std::size_t done = 0;
   forEachOnPool(specs.size(), jobs, [&](std::size_t i) {
     try {
-      results[i] = runCase(cfg, specs[i]);
+      vpClosedLoop &loop = *loops[i];
+      loop.attachOutputs();
+      while (loop.step()) {
+      }
+      results[i] = loop.finish();
     } catch (const vpWriteError &ex) {
       errors[i] = ex.what();
       failure[i] = Failure::write;
@@ -363,6 +379,7 @@ int main(int argc, char **argv)
       errors[i] = ex.what();
       failure[i] = Failure::internal;
     }
+    loops[i].reset();  // its plant (the Bullet world) freed as soon as it is done
     // A failed run's CSV was never renamed into place; an older file of that name would now sit
     // beside a summary that does not describe it.
     if (failure[i] != Failure::none) removeStale(specs[i].csvPath);

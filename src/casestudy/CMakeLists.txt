@@ -4,6 +4,7 @@
 add_library(casestudy STATIC
   vpCaseConfig.cpp
   vpCaseScene.cpp
+  vpCaseSetup.cpp
   vpCaseRunner.cpp
   vpCasePlant.cpp
   vpClosedLoop.cpp

@@ -6,6 +6,7 @@
 
 #include <casestudy/vpCasePrediction.h>
 #include <casestudy/vpCaseScene.h>
+#include <casestudy/vpCaseSetup.h>
 
 namespace
 {
@@ -19,10 +20,9 @@ vpProximityPlaneDynamicsSettings::vpNormalReading readingOf(vpNormalEstimate e)
   }
   return vpProximityPlaneDynamicsSettings::ROTATED_TRUE;
 }
-}  // namespace
 
-vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseConfig &cfg, int caseId, const std::string &arrayName,
-                                                        vpCaseLaw law, bool withBoard)
+// What the reduced dynamics does not model, refused before anything is built.
+void checkModelled(const vpCaseConfig &cfg)
 {
   const std::string where = cfg.source_name + ": the reduced plane dynamics ";
   if (cfg.control.command == vpCaseCommand::joint_velocities)
@@ -36,8 +36,14 @@ vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseConfig &cfg,
       throw vpConfigError(where + "reads the sensors at every control step; key 'sensors.sampling_period_s' must be 0 "
                                   "or control.period_s / m for an integer m >= 1");
   }
-  const vpCaseDefinition &c = cfg.caseById(caseId);
-  vpProximityPlaneDynamicsSettings s(vpCaseScene::makeArray(cfg, arrayName), vpCaseScene::makeArray(cfg, arrayName, caseId));
+}
+
+// The settings from the arrays and the scene's frames a run is built on.
+vpProximityPlaneDynamicsSettings settingsOf(const vpCaseConfig &cfg, const vpCaseDefinition &c, const vpProximityArray &trueArray,
+                                            const vpProximityArray &estArray, const vpCaseScene &scene, vpCaseLaw law,
+                                            bool withBoard)
+{
+  vpProximityPlaneDynamicsSettings s(trueArray, estArray);
   s.law = law == vpCaseLaw::classical ? vpServoProximity::CLASSICAL_PSEUDO_INVERSE : vpServoProximity::NEW_GENERALIZED_INVERSE;
   s.lambda = cfg.control.lambda;
   s.interaction = cfg.control.interaction == vpCaseInteraction::desired ? vpServoProximity::DESIRED : vpServoProximity::CURRENT;
@@ -45,12 +51,11 @@ vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseConfig &cfg,
   s.normalReading = readingOf(c.normal_estimate);
   s.theta = c.normal_error_deg * M_PI / 180.0;  // n^_T = R_z(theta) n_T (Section IV-B)
   // n*: the true normal in F_E at the desired pose, from the scene's frames as vpClosedLoop does.
-  const vpCaseScene scene(cfg, false);
   vpColVector fNormal(3);
   for (int r = 0; r < 3; ++r) fNormal[r] = scene.fMt()[r][2];
   const vpColVector nDesired = scene.fMe_desired().getRotationMatrix().t() * fNormal;
   s.nStar = vpProximity::Vec3(nDesired[0], nDesired[1], nDesired[2]);
-  s.period = T;
+  s.period = cfg.control.period_s;
   s.duration = cfg.control.duration_s;
   s.convergenceThreshold = cfg.stop.convergence_threshold_m;
   s.convergenceHold = cfg.stop.convergence_hold_s;
@@ -60,6 +65,24 @@ vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseConfig &cfg,
   if (withBoard) s.board = vpProximityPlaneBoard{0.5 * scene.targetWidth(), 0.5 * scene.targetHeight()};
   return s;
 }
+}  // namespace
+
+vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseConfig &cfg, int caseId, const std::string &arrayName,
+                                                        vpCaseLaw law, bool withBoard)
+{
+  checkModelled(cfg);
+  const vpCaseDefinition &c = cfg.caseById(caseId);
+  const vpProximityArray trueArray = vpCaseScene::makeArray(cfg, arrayName);
+  const vpProximityArray estArray = vpCaseScene::makeArray(cfg, arrayName, caseId);
+  return settingsOf(cfg, c, trueArray, estArray, vpCaseScene(cfg, false), law, withBoard);
+}
+
+vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseSetup &setup, bool withBoard)
+{
+  checkModelled(setup.config());
+  return settingsOf(setup.config(), setup.caseDefinition(), setup.trueArray(), setup.estimatedArray(), setup.scene(),
+                    setup.law(), withBoard);
+}
 
 vpPlane vpCaseDynamicsInitialPlane(const vpCaseConfig &cfg) { return vpCasePosePlane(cfg, vpCasePose::initial); }
 
@@ -68,6 +91,8 @@ vpHomogeneousMatrix vpCaseDynamicsInitialPose(const vpCaseConfig &cfg)
   const vpCaseScene scene(cfg, false);
   return scene.fMt().inverse() * scene.fMe_initial();
 }
+
+vpHomogeneousMatrix vpCaseDynamicsInitialPose(const vpCaseSetup &setup) { return setup.tMf() * setup.scene().fMe_initial(); }
 
 vpRunStatus toRunStatus(vpProximityPlaneDynamics::Status s)
 {

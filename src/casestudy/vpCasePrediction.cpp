@@ -11,6 +11,7 @@
 
 #include <casestudy/vpCaseNormalEstimate.h>
 #include <casestudy/vpCaseScene.h>
+#include <casestudy/vpCaseSetup.h>
 
 namespace
 {
@@ -52,21 +53,16 @@ std::optional<vpStabilityResult> vpPredictStability(const vpProximityArray &true
   }
 }
 
-vpCasePrediction vpPredictCase(const vpCaseConfig &cfg, int caseId, const std::string &arrayName, vpCaseLaw law)
+namespace
 {
-  const vpCaseDefinition &c = cfg.caseById(caseId);
-  const vpCaseArrayConfig &a = cfg.array(arrayName);
-  const vpProximityArray trueArray = vpCaseScene::makeArray(a, a.sensors);
-  const vpProximityArray estArray = vpCaseScene::makeArray(a, c.estimatedExtrinsics(a));
-  // The frames of the run (board, desired and initial poses) for the readings of theta that need
-  // them (fixed_desired, fixed_in_base), as vpClosedLoop builds its estimate.
-  const vpCaseScene scene(cfg, false);
-  vpColVector fNormal(3);
-  for (int r = 0; r < 3; ++r) fNormal[r] = scene.fMt()[r][2];
-  const vpColVector nDesired = scene.fMe_desired().getRotationMatrix().t() * fNormal;
+// The prediction at both poses from what a run is built on: the arrays, the scene's frames, the
+// board's normal and n*_T.
+vpCasePrediction predict(const vpCaseConfig &cfg, const vpCaseDefinition &c, const vpProximityArray &trueArray,
+                         const vpProximityArray &estArray, const vpCaseScene &scene, const vpColVector &fNormal,
+                         const vpColVector &nDesired, const vpColVector &deltaStar, vpCaseLaw law)
+{
   const double theta = c.normal_error_deg * M_PI / 180.0;
   const vpCaseNormalEstimate estimate(c.normal_estimate, theta, estArray, nDesired, scene.fMe_initial(), fNormal);
-  const vpColVector deltaStar = trueArray.desiredReadings(cfg.desired_distance_m);
 
   vpCasePrediction out;
   for (vpCasePose pose : {vpCasePose::initial, vpCasePose::desired}) {
@@ -94,4 +90,27 @@ vpCasePrediction vpPredictCase(const vpCaseConfig &cfg, int caseId, const std::s
     }
   }
   return out;
+}
+}  // namespace
+
+vpCasePrediction vpPredictCase(const vpCaseConfig &cfg, int caseId, const std::string &arrayName, vpCaseLaw law)
+{
+  const vpCaseDefinition &c = cfg.caseById(caseId);
+  const vpCaseArrayConfig &a = cfg.array(arrayName);
+  const vpProximityArray trueArray = vpCaseScene::makeArray(a, a.sensors);
+  const vpProximityArray estArray = vpCaseScene::makeArray(a, c.estimatedExtrinsics(a));
+  // The frames of the run (board, desired and initial poses) for the readings of theta that need
+  // them (fixed_desired, fixed_in_base), as vpClosedLoop builds its estimate.
+  const vpCaseScene scene(cfg, false);
+  vpColVector fNormal(3);
+  for (int r = 0; r < 3; ++r) fNormal[r] = scene.fMt()[r][2];
+  const vpColVector nDesired = scene.fMe_desired().getRotationMatrix().t() * fNormal;
+  const vpColVector deltaStar = trueArray.desiredReadings(cfg.desired_distance_m);
+  return predict(cfg, c, trueArray, estArray, scene, fNormal, nDesired, deltaStar, law);
+}
+
+vpCasePrediction vpPredictCase(const vpCaseSetup &setup)
+{
+  return predict(setup.config(), setup.caseDefinition(), setup.trueArray(), setup.estimatedArray(), setup.scene(),
+                 setup.boardNormal(), setup.desiredNormal(), setup.desiredReadings(), setup.law());
 }

@@ -29,6 +29,15 @@ vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec)
   return loop.finish();
 }
 
+vpRunResult runCase(const vpCaseSetup &setup, const vpRunSpec &spec)
+{
+  vpClosedLoop loop(setup, spec);
+  loop.attachOutputs();
+  while (loop.step()) {
+  }
+  return loop.finish();
+}
+
 void writeSummary(const std::string &path, const std::vector<vpRunResult> &results)
 {
   // The whole summary is built, then written through vpAtomicFile: it appears complete under its

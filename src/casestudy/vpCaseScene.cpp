@@ -86,16 +86,24 @@ vpProximityArray vpCaseScene::makeArray(const vpCaseConfig &cfg, const std::stri
   }
 }
 
-vpCaseScene::vpCaseScene(const vpCaseConfig &cfg, bool withRobot)
+std::shared_ptr<const vpPandaModel> vpCaseScene::loadModel(const vpCaseConfig &cfg)
 {
-  if (withRobot) {
-    const std::string file = vpPackagePath(cfg.robot.model_file);  // relative: to the package root
-    try {
-      m_model = vpPandaModel::load(file);
-    } catch (const std::exception &ex) {
-      throw vpConfigError(cfg.source_name + ": key 'robot.model_file': cannot load '" + file + "': " + ex.what());
-    }
+  const std::string file = vpPackagePath(cfg.robot.model_file);  // relative: to the package root
+  try {
+    return std::make_shared<const vpPandaModel>(vpPandaModel::load(file));
+  } catch (const std::exception &ex) {
+    throw vpConfigError(cfg.source_name + ": key 'robot.model_file': cannot load '" + file + "': " + ex.what());
   }
+}
+
+vpCaseScene::vpCaseScene(const vpCaseConfig &cfg, bool withRobot)
+  : vpCaseScene(cfg, withRobot ? loadModel(cfg) : std::shared_ptr<const vpPandaModel>())
+{
+}
+
+vpCaseScene::vpCaseScene(const vpCaseConfig &cfg, std::shared_ptr<const vpPandaModel> model) : m_model(std::move(model))
+{
+  const bool withRobot = m_model != nullptr;
   m_robotParams.dt = cfg.robot.physics_dt_s;
   m_robotParams.solverIterations = cfg.robot.solver_iterations;
 

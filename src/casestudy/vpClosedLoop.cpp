@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <visp3/core/vpThetaUVector.h>
 
@@ -28,25 +29,20 @@ bool allFinite(const double *x, int n)
     if (!std::isfinite(x[i])) return false;
   return true;
 }
-
-vpColVector column(const vpHomogeneousMatrix &M, int c)
-{
-  vpColVector v(3);
-  for (int r = 0; r < 3; ++r) v[r] = M[r][c];
-  return v;
-}
 }  // namespace
 
 struct vpClosedLoop::Impl {
-  const vpCaseConfig cfg;
+  std::unique_ptr<const vpCaseSetup> ownSetup;  // the set-up of a loop built from a configuration
+  const vpCaseSetup &setup;
+  const vpCaseConfig &cfg;
   const vpRunSpec spec;
-  const vpProximityArray trueArray, estArray;
+  const vpProximityArray &trueArray;
   const unsigned int N;
-  const vpCaseScene scene;
+  const vpCaseScene &scene;
   std::unique_ptr<vpCasePlant> plant;
   vpServoProximity task;
-  vpColVector deltaStar;
-  vpColVector fNormal;  // the board's unit normal in F_0 (+z of F_T)
+  const vpColVector &deltaStar;
+  const vpColVector &fNormal;  // the board's unit normal in F_0 (+z of F_T)
   std::unique_ptr<vpCaseNormalEstimate> normalEstimate;
 
   vpCsvLog log;
@@ -54,11 +50,11 @@ struct vpClosedLoop::Impl {
   std::unique_ptr<vpSceneVideoWriter> video;
   vpSceneSnapshot snap, collisionSnap;
   vpSimProximityScan truthScan;
-  vpHomogeneousMatrix tMf;
 
-  int physicsPerControl{0}, nControl{0}, videoEvery{1};
+  const int physicsPerControl, nControl;
+  int videoEvery{1};
   int k{0};
-  bool over{false}, stopped{false};
+  bool over{false}, stopped{false}, attached{false};
 
   vpColVector delta, deltaTrue, nT, nHat, v, q;
   // Joint-space command (control.command: joint_velocities): eJe, the law's q_dot, the secondary
@@ -75,15 +71,16 @@ struct vpClosedLoop::Impl {
   vpRunResult res;
   double lastAbove{0.0};  // last time max_i |e_true_i| >= threshold (set at the first logged row)
 
-  Impl(const vpCaseConfig &c, const vpRunSpec &s, const vpCasePlantFactory &makePlant)
-    : cfg(c), spec(s), trueArray(vpCaseScene::makeArray(c, s.array)), estArray(vpCaseScene::makeArray(c, s.array, s.caseId)),
-      N(trueArray.size()), scene(c, s.plant == vpCasePlantKind::bullet),
+  Impl(std::unique_ptr<const vpCaseSetup> own, const vpCaseSetup &su, const vpRunSpec &s, const vpCasePlantFactory &makePlant)
+    : ownSetup(std::move(own)), setup(su), cfg(su.config()), spec(s), trueArray(su.trueArray()), N(trueArray.size()),
+      scene(su.scene()),
       plant(makePlant ? makePlant(scene, trueArray) : vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)),
-      task(estArray), fNormal(column(scene.fMt(), 2)),
-      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7),
-      jointSpace(c.control.command == vpCaseCommand::joint_velocities), qdot(7, 0.0), qdot2(7, 0.0)
+      task(su.estimatedArray()), deltaStar(su.desiredReadings()), fNormal(su.boardNormal()),
+      physicsPerControl(su.physicsStepsPerControl()), nControl(su.controlSteps()),
+      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7), jointSpace(su.jointSpace()), qdot(7, 0.0), qdot2(7, 0.0)
   {
   }
+  void validate();
   bool law(double t);
 
   void stop(vpRunStatus st, const std::string &why)
@@ -114,74 +111,93 @@ struct vpClosedLoop::Impl {
   bool controlStep();
 };
 
-vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : vpClosedLoop(cfg, spec, vpCasePlantFactory()) {}
-
-vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec, const vpCasePlantFactory &makePlant)
-  : m(std::make_unique<Impl>(cfg, spec, makePlant))
+// The run's own state over the set-up: the task's settings, the joint limits of a joint-space
+// command, the initial readings (all must hit the target, or the run is refused and nothing is
+// written), the sensors' first update and the normal estimate from the plant's initial pose.
+void vpClosedLoop::Impl::validate()
 {
-  Impl &I = *m;
-  I.res.spec = spec;
-  const vpCaseDefinition &caseDef = cfg.caseById(spec.caseId);
-  const double theta = caseDef.normal_error_deg * M_PI / 180.0;  // n^_T = R_z(theta) n_T (Section IV-B)
-
-  I.task.setLambda(cfg.control.lambda);
-  I.task.setControlLaw(spec.law == vpCaseLaw::classical ? vpServoProximity::CLASSICAL_PSEUDO_INVERSE
-                                                        : vpServoProximity::NEW_GENERALIZED_INVERSE);
-  I.task.setInteractionMatrixType(cfg.control.interaction == vpCaseInteraction::desired ? vpServoProximity::DESIRED
-                                                                                          : vpServoProximity::CURRENT);
-  I.deltaStar = I.trueArray.desiredReadings(cfg.desired_distance_m);
-  I.task.setDesiredReadings(I.deltaStar);
-  if (I.jointSpace) {
-    if (!I.plant->hasJoints())
+  res.spec = spec;
+  task.setLambda(cfg.control.lambda);
+  task.setControlLaw(setup.servoLaw());
+  task.setInteractionMatrixType(setup.interactionAt());
+  task.setDesiredReadings(deltaStar);
+  if (jointSpace) {
+    if (!plant->hasJoints())
       throw vpConfigError(cfg.source_name + ": key 'control.command': joint_velocities needs a plant with joints "
                           "(--plant bullet); the kinematic plant only executes twists");
-    I.plant->getJointLimits(I.qMin, I.qMax);
+    plant->getJointLimits(qMin, qMax);
   }
 
-  // The readings at the start must all hit the target: otherwise the configuration is wrong,
-  // and nothing is written.
-  vpSimProximitySensors &sensors = I.plant->sensors();
+  vpSimProximitySensors &sensors = plant->sensors();
   {
-    const vpSimProximityScan start = sensors.sampleNow(I.plant->platform());
-    I.res.initialReadings.assign(I.N, 0.0);
-    for (unsigned int i = 0; i < I.N; ++i) {
+    const vpSimProximityScan start = sensors.sampleNow(plant->platform());
+    res.initialReadings.assign(N, 0.0);
+    for (unsigned int i = 0; i < N; ++i) {
       if (start.readings[i].status != vpSimRangeStatus::Hit)
         throw vpConfigError(cfg.source_name + ": sensor " + std::to_string(i + 1) + " of array '" + spec.array +
                             "' does not see the target at the initial pose (" + toString(start.readings[i].status) +
                             "; keys initial.*, robot.q0_rad, scene.target.*, sensors.max_range_m)");
-      I.res.initialReadings[i] = *start.readings[i].trueDistance;
+      res.initialReadings[i] = *start.readings[i].trueDistance;
     }
   }
-  sensors.update(I.plant->platform());
+  sensors.update(plant->platform());
 
   // n*_T: the true normal in F_E at the desired pose; the initial pose is where the plant starts.
   vpHomogeneousMatrix fMe0;
-  I.plant->get_fMe(fMe0);
-  const vpColVector nDesired = I.scene.fMe_desired().getRotationMatrix().t() * I.fNormal;
-  I.normalEstimate = std::make_unique<vpCaseNormalEstimate>(caseDef.normal_estimate, theta, I.estArray, nDesired, fMe0,
-                                                            I.fNormal);
+  plant->get_fMe(fMe0);
+  normalEstimate = std::make_unique<vpCaseNormalEstimate>(setup.caseDefinition().normal_estimate, setup.normalError(),
+                                                          setup.estimatedArray(), setup.desiredNormal(), fMe0, fNormal);
+  videoEvery = std::max(1, static_cast<int>(std::lround(1.0 / (spec.videoFps * cfg.control.period_s))));
+  res.minCriterion = std::numeric_limits<double>::infinity();
+  res.minLambdaMin = std::numeric_limits<double>::infinity();
+  res.minMinReEig = std::numeric_limits<double>::infinity();
+}
 
+vpClosedLoop::vpClosedLoop(const vpCaseSetup &setup, const vpRunSpec &spec, const vpCasePlantFactory &makePlant)
+{
+  if (!setup.matches(spec))
+    throw std::invalid_argument("vpClosedLoop: the run spec (case " + std::to_string(spec.caseId) + ", array '" + spec.array +
+                                "', law " + toString(spec.law) + ", plant " + toString(spec.plant) +
+                                ") is not the set-up's (case " + std::to_string(setup.caseId()) + ", array '" +
+                                setup.arrayName() + "', law " + toString(setup.law()) + ", plant " +
+                                toString(setup.plant()) + ")");
+  m = std::make_unique<Impl>(nullptr, setup, spec, makePlant);
+  m->validate();
+}
+
+vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec) : vpClosedLoop(cfg, spec, vpCasePlantFactory()) {}
+
+vpClosedLoop::vpClosedLoop(const vpCaseConfig &cfg, const vpRunSpec &spec, const vpCasePlantFactory &makePlant)
+{
+  auto own = std::make_unique<const vpCaseSetup>(cfg, spec);
+  const vpCaseSetup &setup = *own;
+  m = std::make_unique<Impl>(std::move(own), setup, spec, makePlant);
+  m->validate();
+  attachOutputs();
+}
+
+void vpClosedLoop::attachOutputs()
+{
+  Impl &I = *m;
+  if (I.attached) return;
+  if (I.k > 0) throw std::logic_error("vpClosedLoop::attachOutputs: after the first step");
+  I.attached = true;
+  const vpRunSpec &spec = I.spec;
   if (!spec.csvPath.empty())
     I.log.open(spec.csvPath, vpCsvLog::runColumns(static_cast<int>(I.N), I.plant->hasJoints()));
-  I.tMf = I.scene.fMt().inverse();
   if (!spec.videoPath.empty()) {
     I.video = std::make_unique<vpSceneVideoWriter>(I.renderer);
     if (!I.video->open(spec.videoPath, spec.videoFps, cv::Size(960, 720)))
       throw vpWriteError(I.video->lastError());
   }
   if (!spec.snapshotPrefix.empty()) {
-    sensors.output(I.plant->time());
+    I.plant->sensors().output(I.plant->time());
     I.snapshot();
     if (!I.renderer.writePng(I.snap, spec.snapshotPrefix + "-initial.png")) throw vpWriteError(I.renderer.lastError());
   }
-
-  I.physicsPerControl = static_cast<int>(std::lround(cfg.control.period_s / cfg.robot.physics_dt_s));
-  I.nControl = static_cast<int>(std::floor(cfg.control.duration_s / cfg.control.period_s + 1e-9)) + 1;
-  I.videoEvery = std::max(1, static_cast<int>(std::lround(1.0 / (spec.videoFps * cfg.control.period_s))));
-  I.res.minCriterion = std::numeric_limits<double>::infinity();
-  I.res.minLambdaMin = std::numeric_limits<double>::infinity();
-  I.res.minMinReEig = std::numeric_limits<double>::infinity();
 }
+
+const vpCaseSetup &vpClosedLoop::setup() const { return m->setup; }
 
 vpClosedLoop::~vpClosedLoop() = default;
 
@@ -191,6 +207,7 @@ bool vpClosedLoop::step()
 {
   Impl &I = *m;
   if (I.over) return false;
+  if (!I.attached) attachOutputs();
   if (I.k >= I.nControl) {
     I.over = true;
     return false;
@@ -329,7 +346,7 @@ bool vpClosedLoop::Impl::controlStep()
   // 6. Collision of the arm (or the array's body) with the board (the simulated contact dynamics
   //    are off by default: touching the target is a fault of the run, not part of the task).
   plant->fillSnapshot(collisionSnap);
-  if (const int hit = vpSimBoard::firstCapsuleTouching(collisionSnap, tMf, scene.targetWidth(), scene.targetHeight()); hit >= 0) {
+  if (const int hit = vpSimBoard::firstCapsuleTouching(collisionSnap, setup.tMf(), scene.targetWidth(), scene.targetHeight()); hit >= 0) {
     stop(vpRunStatus::Collision,
          "capsule of link " + std::to_string(collisionSnap.capsules[hit].link) + " touches the target board" + at(t));
     return false;

@@ -31,6 +31,8 @@
 #include <casestudy/vpCasePrediction.h>
 #include <casestudy/vpOutputFile.h>
 #include <casestudy/vpCaseRunner.h>
+#include <casestudy/vpCaseScene.h>
+#include <casestudy/vpCaseSetup.h>
 #include <casestudy/vpPackagePaths.h>
 #include <visp_proximity/version.h>
 
@@ -107,51 +109,37 @@ std::string duration(double s)
 }
 }  // namespace
 
-std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run, const vpCaseConfig *cfgPoint,
-                                        const std::string &refused, const std::atomic<bool> *interrupt)
+namespace
 {
-  const vpSweepSpec &s = plan.spec();
-  const std::size_t nL = s.laws.size(), nA = s.arrays.size();
-  vpSweepRow row;
-  row.point = run / (nA * nL);
-  row.array = s.arrays[(run / nL) % nA];
-  const vpCaseLaw law = s.laws[run % nL];
-  row.law = toString(law);
-  row.values = plan.values(row.point);
-  if (!cfgPoint) {
-    row.status = "refused";
-    row.message = csvMessage(refused);
-    return row;
-  }
-  std::string message;
+// The row of a point-run whose point was refused.
+vpSweepRow refusedRow(vpSweepRow row, const std::string &refused)
+{
+  row.status = "refused";
+  row.message = csvMessage(refused);
+  return row;
+}
+
+void setPrediction(vpSweepRow &row, const vpCasePrediction &pred, std::string &message)
+{
+  if (pred.criterionInitial) row.predictedInitial = num(*pred.criterionInitial);
+  if (pred.criterionDesired) row.predictedDesired = num(*pred.criterionDesired);
+  if (pred.minReEigInitial) row.predictedMinReEigInitial = num(*pred.minReEigInitial);
+  if (pred.minReEigDesired) row.predictedMinReEigDesired = num(*pred.minReEigDesired);
+  if (!pred.message.empty()) message = "prediction: " + pred.message;
+}
+
+void setDynamics(vpSweepRow &row, const vpProximityPlaneRun &pr)
+{
+  row.predictedStatus = toString(toRunStatus(pr.status));
+  if (pr.status == vpProximityPlaneDynamics::CONVERGED && pr.timeToConverge) row.predictedTimeToConverge = num(*pr.timeToConverge);
+}
+
+// The simulated run's columns; nullopt when it was interrupted.
+template <class Run>
+std::optional<vpSweepRow> setRun(vpSweepRow &row, std::string &message, const Run &runIt)
+{
   try {
-    const vpCasePrediction pred = vpPredictCase(*cfgPoint, s.caseId, row.array, law);
-    if (pred.criterionInitial) row.predictedInitial = num(*pred.criterionInitial);
-    if (pred.criterionDesired) row.predictedDesired = num(*pred.criterionDesired);
-    if (pred.minReEigInitial) row.predictedMinReEigInitial = num(*pred.minReEigInitial);
-    if (pred.minReEigDesired) row.predictedMinReEigDesired = num(*pred.minReEigDesired);
-    if (!pred.message.empty()) message = "prediction: " + pred.message;
-  } catch (const std::exception &e) {
-    message = std::string("prediction: ") + e.what();
-  }
-  // The reduced plane dynamics from the initial pose (no plant): the predicted outcome.
-  try {
-    const vpProximityPlaneDynamics dyn(vpCaseDynamicsSettings(*cfgPoint, s.caseId, row.array, law, true));
-    const vpProximityPlaneRun pr = dyn.simulate(vpCaseDynamicsInitialPose(*cfgPoint));
-    row.predictedStatus = toString(toRunStatus(pr.status));
-    if (pr.status == vpProximityPlaneDynamics::CONVERGED && pr.timeToConverge)
-      row.predictedTimeToConverge = num(*pr.timeToConverge);
-  } catch (const std::exception &e) {
-    message += std::string(message.empty() ? "" : "; ") + "reduced dynamics: " + e.what();
-  }
-  vpRunSpec spec;
-  spec.caseId = s.caseId;
-  spec.array = row.array;
-  spec.law = law;
-  spec.plant = s.plant;
-  spec.interrupt = interrupt;
-  try {
-    const vpRunResult r = runCase(*cfgPoint, spec);
+    const vpRunResult r = runIt();
     if (r.status == vpRunStatus::Interrupted) return std::nullopt;
     row.status = toString(r.status);
     if (r.steps > 0) {
@@ -172,6 +160,109 @@ std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run
   }
   row.message = csvMessage(message);
   return row;
+}
+
+vpSweepRow rowHead(const vpSweepPlan &plan, std::size_t run, vpCaseLaw &law)
+{
+  const vpSweepSpec &s = plan.spec();
+  const std::size_t nL = s.laws.size(), nA = s.arrays.size();
+  vpSweepRow row;
+  row.point = run / (nA * nL);
+  row.array = s.arrays[(run / nL) % nA];
+  law = s.laws[run % nL];
+  row.law = toString(law);
+  row.values = plan.values(row.point);
+  return row;
+}
+
+vpRunSpec runSpecOf(const vpSweepSpec &s, const std::string &array, vpCaseLaw law, const std::atomic<bool> *interrupt)
+{
+  vpRunSpec spec;
+  spec.caseId = s.caseId;
+  spec.array = array;
+  spec.law = law;
+  spec.plant = s.plant;
+  spec.interrupt = interrupt;
+  return spec;
+}
+}  // namespace
+
+// Each part (prediction, reduced dynamics, run) builds what it needs from the configuration: the
+// path a point-run takes when no set-up can be built for it, so that its messages are each part's own.
+std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run, const vpCaseConfig *cfgPoint,
+                                        const std::string &refused, const std::atomic<bool> *interrupt)
+{
+  const vpSweepSpec &s = plan.spec();
+  vpCaseLaw law;
+  vpSweepRow row = rowHead(plan, run, law);
+  if (!cfgPoint) return refusedRow(row, refused);
+  std::string message;
+  try {
+    setPrediction(row, vpPredictCase(*cfgPoint, s.caseId, row.array, law), message);
+  } catch (const std::exception &e) {
+    message = std::string("prediction: ") + e.what();
+  }
+  // The reduced plane dynamics from the initial pose (no plant): the predicted outcome.
+  try {
+    const vpProximityPlaneDynamics dyn(vpCaseDynamicsSettings(*cfgPoint, s.caseId, row.array, law, true));
+    setDynamics(row, dyn.simulate(vpCaseDynamicsInitialPose(*cfgPoint)));
+  } catch (const std::exception &e) {
+    message += std::string(message.empty() ? "" : "; ") + "reduced dynamics: " + e.what();
+  }
+  const vpRunSpec spec = runSpecOf(s, row.array, law, interrupt);
+  return setRun(row, message, [&] { return runCase(*cfgPoint, spec); });
+}
+
+vpSweepPoint vpSweepPoint::make(const vpSweepPlan &plan, std::size_t p, std::shared_ptr<const vpPandaModel> model)
+{
+  vpSweepPoint pt;
+  try {
+    pt.cfg = std::make_shared<const vpCaseConfig>(plan.pointConfig(p));
+  } catch (const vpConfigError &e) {
+    pt.refused = e.what();
+    return pt;
+  }
+  try {
+    const bool sameModel = model && pt.cfg->robot.model_file == plan.baseConfig().robot.model_file;
+    pt.scene = vpCaseSetup::makeScene(*pt.cfg, plan.spec().plant, sameModel ? std::move(model) : nullptr);
+  } catch (const vpConfigError &) {
+    // Left null: each run builds its own and reports the error as a run alone does.
+  }
+  return pt;
+}
+
+std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run, const vpSweepPoint &point,
+                                        const std::atomic<bool> *interrupt)
+{
+  if (!point.cfg) {
+    vpCaseLaw law;
+    return refusedRow(rowHead(plan, run, law), point.refused);
+  }
+  const vpSweepSpec &s = plan.spec();
+  vpCaseLaw law;
+  vpSweepRow row = rowHead(plan, run, law);
+  std::optional<vpCaseSetup> setup;
+  if (point.scene) {
+    try {
+      setup.emplace(point.cfg, s.caseId, row.array, law, s.plant, point.scene);
+    } catch (const vpConfigError &) {
+    }
+  }
+  if (!setup) return vpSweepRunOne(plan, run, point.cfg.get(), point.refused, interrupt);
+  std::string message;
+  try {
+    setPrediction(row, vpPredictCase(*setup), message);
+  } catch (const std::exception &e) {
+    message = std::string("prediction: ") + e.what();
+  }
+  try {
+    const vpProximityPlaneDynamics dyn(vpCaseDynamicsSettings(*setup, true));
+    setDynamics(row, dyn.simulate(vpCaseDynamicsInitialPose(*setup)));
+  } catch (const std::exception &e) {
+    message += std::string(message.empty() ? "" : "; ") + "reduced dynamics: " + e.what();
+  }
+  const vpRunSpec spec = runSpecOf(s, row.array, law, interrupt);
+  return setRun(row, message, [&] { return runCase(*setup, spec); });
 }
 
 std::string vpSweepInputName(const std::string &path)
@@ -404,9 +495,12 @@ bool vpSweepRunPool(const vpSweepPlan &plan, int jobs, const std::function<std::
   // when the cache is full; a dropped one is rebuilt if needed: same configuration).
   struct Slot {
     std::once_flag once;
-    std::optional<vpCaseConfig> cfg;
-    std::string refused;
+    vpSweepPoint point;
   };
+  // The robot model of the base configuration, loaded once for every point that uses it (the
+  // bullet plant); a point whose robot.model_file differs loads its own.
+  std::once_flag modelOnce;
+  std::shared_ptr<const vpPandaModel> model;
   const std::size_t perPoint = plan.spec().arrays.size() * plan.spec().laws.size();
   const std::size_t nThreads = static_cast<std::size_t>(std::max(1, jobs));
   std::map<std::size_t, std::shared_ptr<Slot>> slots;
@@ -431,14 +525,16 @@ bool vpSweepRunPool(const vpSweepPlan &plan, int jobs, const std::function<std::
         slot = sl;
         while (slots.size() > 4 * nThreads) slots.erase(slots.begin());
       }
-      std::call_once(slot->once, [&] {
-        try {
-          slot->cfg = plan.pointConfig(p);
-        } catch (const vpConfigError &e) {
-          slot->refused = e.what();
-        }
-      });
-      const std::optional<vpSweepRow> row = vpSweepRunOne(plan, *run, slot->cfg ? &*slot->cfg : nullptr, slot->refused, interrupt);
+      if (plan.spec().plant == vpCasePlantKind::bullet)
+        std::call_once(modelOnce, [&] {
+          try {
+            model = vpCaseScene::loadModel(plan.baseConfig());
+          } catch (const vpConfigError &) {
+            // Left null: each point loads its own and its runs report the error.
+          }
+        });
+      std::call_once(slot->once, [&] { slot->point = vpSweepPoint::make(plan, p, model); });
+      const std::optional<vpSweepRow> row = vpSweepRunOne(plan, *run, slot->point, interrupt);
       if (!row) {
         interrupted = true;
         continue;

@@ -40,6 +40,11 @@
 vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseConfig &cfg, int caseId, const std::string &arrayName,
                                                         vpCaseLaw law, bool withBoard = true);
 
+class vpCaseSetup;
+/*! The same settings from the arrays and frames of \p setup (its case, array and law), not rebuilt.
+    \throw vpConfigError for what the reduced dynamics does not model, as above. */
+vpProximityPlaneDynamicsSettings vpCaseDynamicsSettings(const vpCaseSetup &setup, bool withBoard = true);
+
 /*! The initial plane in F_E, vpCasePosePlane(cfg, vpCasePose::initial) (unbounded plane). */
 vpPlane vpCaseDynamicsInitialPlane(const vpCaseConfig &cfg);
 
@@ -47,6 +52,8 @@ vpPlane vpCaseDynamicsInitialPlane(const vpCaseConfig &cfg);
     kinematic plant's start): its plane is vpCaseDynamicsInitialPlane(cfg) up to rounding; the
     board's edges and the reading fixed_in_base need it. */
 vpHomogeneousMatrix vpCaseDynamicsInitialPose(const vpCaseConfig &cfg);
+/*! The same pose from the frames of \p setup's scene. */
+vpHomogeneousMatrix vpCaseDynamicsInitialPose(const vpCaseSetup &setup);
 
 /*! The case-study status of a reduced-dynamics status (RUNNING, which no run ends with, gives NonFinite). */
 vpRunStatus toRunStatus(vpProximityPlaneDynamics::Status s);

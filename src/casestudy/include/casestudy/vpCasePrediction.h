@@ -64,3 +64,8 @@ struct vpCasePrediction {
     law uses for L_e: the noise-free ones (control.interaction current) or delta* (desired).
     \throw vpConfigError for an unknown case or array. */
 vpCasePrediction vpPredictCase(const vpCaseConfig &cfg, int caseId, const std::string &arrayName, vpCaseLaw law);
+
+class vpCaseSetup;
+/*! The same prediction on the arrays and frames of \p setup (its case, array and law): what a run
+    of that set-up is built on, not rebuilt. */
+vpCasePrediction vpPredictCase(const vpCaseSetup &setup);

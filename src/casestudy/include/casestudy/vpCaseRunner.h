@@ -68,5 +68,11 @@ const char *toString(vpSimRangeStatus s);
     no file is written. */
 vpRunResult runCase(const vpCaseConfig &cfg, const vpRunSpec &spec);
 
+class vpCaseSetup;
+/*! Runs \p spec over \p setup (built for spec's case, array, law and plant): vpClosedLoop over the
+    set-up, its outputs attached, stepped to its end. \throw vpConfigError as vpClosedLoop (the
+    initial readings): no file is written then. */
+vpRunResult runCase(const vpCaseSetup &setup, const vpRunSpec &spec);
+
 /*! Writes results/summary.csv (one row per run, columns documented in the README). */
 void writeSummary(const std::string &path, const std::vector<vpRunResult> &results);

@@ -9,7 +9,7 @@
 */
 #pragma once
 
-#include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,6 +31,14 @@ public:
       \throw vpConfigError when the model file cannot be loaded or the initial pose is not
       reachable (inverse kinematics fails or leaves the joint limits), naming the keys. */
   explicit vpCaseScene(const vpCaseConfig &cfg, bool withRobot = true);
+  /*! With the Panda model \p model already loaded (loadModel(), shared by every scene of an
+      invocation: the model file is read and validated once), or without a robot when \p model is
+      null. \throw vpConfigError when the initial pose is not reachable, naming the keys. */
+  vpCaseScene(const vpCaseConfig &cfg, std::shared_ptr<const vpPandaModel> model);
+
+  /*! The Panda model of robot.model_file (relative: to the package root).
+      \throw vpConfigError naming the key and the file when it cannot be loaded. */
+  static std::shared_ptr<const vpPandaModel> loadModel(const vpCaseConfig &cfg);
 
   /*! The servo library's array from a configured array and a set of (true or estimated) extrinsics. */
   static vpProximityArray makeArray(const vpCaseArrayConfig &array, const std::vector<vpCaseSensorExtrinsics> &ext);
@@ -39,8 +47,9 @@ public:
       (e.g. every sensor ray in one plane: L_e of rank < 3 at every pose). */
   static vpProximityArray makeArray(const vpCaseConfig &cfg, const std::string &arrayName, int caseId = 0);
 
-  bool hasRobot() const { return m_model.has_value(); }
+  bool hasRobot() const { return m_model != nullptr; }
   const vpPandaModel &model() const { return *m_model; }  //!< only when hasRobot()
+  const std::shared_ptr<const vpPandaModel> &sharedModel() const { return m_model; }  //!< null without a robot
   const vpRobotPandaSimParams &robotParams() const { return m_robotParams; }
   const vpSimProximitySensorsParams &sensorParams() const { return m_sensorParams; }
   const vpHomogeneousMatrix &flMe() const { return m_flMe; }
@@ -52,7 +61,7 @@ public:
   const vpColVector &initialJoints() const { return m_q0; }  //!< only when hasRobot()
 
 private:
-  std::optional<vpPandaModel> m_model;
+  std::shared_ptr<const vpPandaModel> m_model;
   vpRobotPandaSimParams m_robotParams;
   vpSimProximitySensorsParams m_sensorParams;
   vpHomogeneousMatrix m_flMe, m_fMt, m_fMe_desired, m_fMe_initial;

@@ -151,6 +151,24 @@ std::string vpSweepRowText(const vpSweepRow &row);
 std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run, const vpCaseConfig *cfgPoint,
                                         const std::string &refused, const std::atomic<bool> *interrupt = nullptr);
 
+class vpCaseScene;
+class vpPandaModel;
+/*! What the point-runs of one sweep point share, built once by the first of them to start: the
+    point's configuration (null when it was refused, \p refused then says why) and its scene on the
+    sweep's plant (null when it cannot be built: each run then reports why, as it would alone). */
+struct vpSweepPoint {
+  std::shared_ptr<const vpCaseConfig> cfg;
+  std::string refused;
+  std::shared_ptr<const vpCaseScene> scene;
+  /*! Point \p p of \p plan; for the bullet plant on \p model when it is robot.model_file's
+      (null: loaded here). */
+  static vpSweepPoint make(const vpSweepPlan &plan, std::size_t p, std::shared_ptr<const vpPandaModel> model = {});
+};
+/*! Point-run \p run of \p plan on its point \p point: one set-up (vpCaseSetup: arrays, scene)
+    shared by the prediction, the reduced dynamics and the run; the same row as the overload above. */
+std::optional<vpSweepRow> vpSweepRunOne(const vpSweepPlan &plan, std::size_t run, const vpSweepPoint &point,
+                                        const std::atomic<bool> *interrupt = nullptr);
+
 /*! An input file of a sweep: its role (config, sweep, robot), its name relative to the package
     root (the repository, or the installed share folder; a file outside it: its file name) and the
     SHA-256 of its content. */
@@ -248,7 +266,7 @@ private:
 
 /*! Runs, on \p jobs threads, the point-runs that \p next hands out (called under a lock; nullopt:
     no more), giving each finished one's points.csv line to \p done (from any thread). A point's
-    configuration is built once for its runs. \return false when \p interrupt stopped a run.
+    configuration and scene are built once for its runs (vpSweepPoint), the robot model once for all. \return false when \p interrupt stopped a run.
     Rethrows the first exception of \p done. */
 bool vpSweepRunPool(const vpSweepPlan &plan, int jobs, const std::function<std::optional<std::size_t>()> &next,
                     const std::function<void(std::size_t, const std::string &)> &done,
