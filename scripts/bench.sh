@@ -112,6 +112,31 @@ if [ "${SKIP_SWEEP:-0}" != 1 ] && cmake --build "$BUILD_DIR" -j "$JOBS" --target
     rm -rf "$out"
   }
   rate "kinematic (scale.yaml), --jobs 1" scale.yaml env -- --jobs 1
+  # The set-up share of a kinematic point-run: the same 1024 point-runs of scale.yaml on one
+  # thread, with 0.02 s runs (3 control steps) and with the configuration's 10 s runs (1001 steps),
+  # REPS times each, alternating; a short run is nearly all set-up (the point's configuration, the
+  # arrays, the scene, the plant, the prediction and the reduced dynamics, the row), so the ratio
+  # of the median wall times is the set-up's share of a 10 s point-run. Target: at most 10 %.
+  setup_share() {
+    local out; out=$(mktemp -d)
+    local short=() long=() k t
+    TIMEFORMAT='%R'
+    for ((k = 0; k < REPS; ++k)); do
+      t=$( { time "$sweep_exe" -c "$root/config/paper.yaml" -s "$root/config/sweeps/scale.yaml" -o "$out/short" -q --jobs 1 \
+               --set stop.convergence_hold_s=0.01 --set control.duration_s=0.02 > /dev/null; } 2>&1 | tail -1 )
+      short+=("$t")
+      t=$( { time "$sweep_exe" -c "$root/config/paper.yaml" -s "$root/config/sweeps/scale.yaml" -o "$out/long" -q --jobs 1 \
+               > /dev/null; } 2>&1 | tail -1 )
+      long+=("$t")
+    done
+    local ms ml; ms=$(printf '%s\n' "${short[@]}" | sort -g | awk '{a[NR]=$1} END{print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}')
+    ml=$(printf '%s\n' "${long[@]}" | sort -g | awk '{a[NR]=$1} END{print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}')
+    printf "set-up share of a kinematic point-run (scale.yaml, 1024 point-runs, --jobs 1, median of %d): 0.02 s runs %.3f s / 10 s runs %.3f s wall = %.1f %%  target <= 10 %%: %s\n" \
+      "$REPS" "$ms" "$ml" "$(echo "100 * $ms / $ml" | bc -l)" "$( [ "$(echo "$ms <= 0.1 * $ml" | bc -l)" = 1 ] && echo met || echo MISSED)" |
+      tee -a "$RESULTS/bench.txt"
+    rm -rf "$out"
+  }
+  setup_share
   rate "kinematic (scale.yaml), --jobs 2" scale.yaml env -- --jobs 2
   rate "bullet (theta_bullet.yaml), --jobs 1" theta_bullet.yaml env -- --jobs 1
   rate "bullet (theta_bullet.yaml), --jobs 2" theta_bullet.yaml env -- --jobs 2
@@ -192,5 +217,5 @@ else
   echo "domain: vpprox_domain does not build or SKIP_DOMAIN=1, skipped" | tee -a "$RESULTS/bench.txt"
 fi
 echo "== summary"
-grep -E "^ratio|^overhead|^same, set-up|^real-time|^suite|^sweep|^peer|^domain|MISSED|met$" "$RESULTS/bench.txt" || true
+grep -E "^ratio|^overhead|^same, set-up|^set-up share|^real-time|^suite|^sweep|^peer|^domain|MISSED|met$" "$RESULTS/bench.txt" || true
 echo "== full output: $RESULTS/bench.txt, JSON: $RESULTS/bench.json"

@@ -21,6 +21,7 @@
 #include <casestudy/vpOutputFile.h>
 
 #include "vpYamlRead.h"
+#include <casestudy/vpNumberText.h>
 
 using namespace vpYamlRead;
 
@@ -241,12 +242,7 @@ const DomainSchema &domainSchema()
   return s;
 }
 
-std::string num(double x)
-{
-  char buf[32];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof(buf), x);
-  return std::string(buf, r.ptr);
-}
+std::string num(double x) { return vpNumberText(x); }
 // Meaningful digits for summaries (the CSV keeps round-trip digits).
 std::string fix(double x, int digits = 4)
 {

@@ -3,7 +3,6 @@
 #include <casestudy/vpClosedLoop.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -20,6 +19,8 @@
 #include <casestudy/vpCaseNormalEstimate.h>
 #include <casestudy/vpCaseScene.h>
 #include <casestudy/vpCsvLog.h>
+#include <casestudy/vpNumberText.h>
+#include <casestudy/vpRunRow.h>
 
 namespace
 {
@@ -66,7 +67,7 @@ struct vpClosedLoop::Impl {
   vpThetaUVector tu;
   vpProximityStabilityWorkspace stab;
   vpProximity::Vec3 eTrue;
-  double row[3 * 16 + 64];
+  vpRunRow row;  // the CSV row of the step (its columns' names and order: vpRunRow)
 
   vpRunResult res;
   double lastAbove{0.0};  // last time max_i |e_true_i| >= threshold (set at the first logged row)
@@ -77,7 +78,8 @@ struct vpClosedLoop::Impl {
       plant(makePlant ? makePlant(scene, trueArray) : vpCasePlant::make(s.plant, scene, trueArray, s.onPhysicsStep)),
       task(su.estimatedArray()), deltaStar(su.desiredReadings()), fNormal(su.boardNormal()),
       physicsPerControl(su.physicsStepsPerControl()), nControl(su.controlSteps()),
-      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7), jointSpace(su.jointSpace()), qdot(7, 0.0), qdot2(7, 0.0)
+      delta(N), deltaTrue(N), nT(3), nHat(3), v(6, 0.0), q(7), jointSpace(su.jointSpace()), qdot(7, 0.0), qdot2(7, 0.0),
+      row(N, plant->hasJoints())
   {
   }
   void validate();
@@ -95,11 +97,7 @@ struct vpClosedLoop::Impl {
     plant->sensors().fillSnapshot(snap);  // the rays of the last scan
   }
   // Times as the run CSV writes them (shortest text that reads back to the same double).
-  static std::string timeText(double t)
-  {
-    char buf[32];
-    return std::string(buf, std::to_chars(buf, buf + sizeof(buf), t).ptr);
-  }
+  static std::string timeText(double t) { return vpNumberText(t); }
   std::string at(double t) const { return " at t = " + timeText(t) + " s"; }
   // The convergence rule (README): every |e_true_i| below the threshold at every sample from
   // t - hold to t, i.e. the last sample above it is at least hold + T before t. One rule for the
@@ -184,7 +182,7 @@ void vpClosedLoop::attachOutputs()
   I.attached = true;
   const vpRunSpec &spec = I.spec;
   if (!spec.csvPath.empty())
-    I.log.open(spec.csvPath, vpCsvLog::runColumns(static_cast<int>(I.N), I.plant->hasJoints()));
+    I.log.open(spec.csvPath, I.row.columns());
   if (!spec.videoPath.empty()) {
     I.video = std::make_unique<vpSceneVideoWriter>(I.renderer);
     if (!I.video->open(spec.videoPath, spec.videoFps, cv::Size(960, 720)))
@@ -300,31 +298,31 @@ bool vpClosedLoop::Impl::controlStep()
   if (plant->hasJoints()) plant->getJoints(q);
   tu.buildFrom(fMe);
   const vpProximity::Vec3 &e = task.e();
-  int c = 0;
-  row[c++] = t;
-  for (int i = 0; i < 3; ++i) row[c++] = e[i];
-  for (int i = 0; i < 3; ++i) row[c++] = eTrue[i];
-  for (int i = 0; i < 6; ++i) row[c++] = v[i];
-  for (unsigned int i = 0; i < N; ++i) row[c++] = delta[i];
-  for (unsigned int i = 0; i < N; ++i) row[c++] = deltaTrue[i];
-  for (int i = 0; i < 3; ++i) row[c++] = nT[i];
-  for (int i = 0; i < 3; ++i) row[c++] = nHat[i];
-  row[c++] = vpCaseNormalEstimate::angleDeg(nT, nHat);
-  row[c++] = stab.criterion();
-  row[c++] = stab.lambdaMin();
-  row[c++] = stab.minReEig();
-  if (plant->hasJoints())
-    for (int i = 0; i < 7; ++i) row[c++] = q[i];
-  for (int i = 0; i < 3; ++i) row[c++] = fMe[i][3];
-  for (int i = 0; i < 3; ++i) row[c++] = tu[i];
-  if (!allFinite(row, c)) {
+  row.t = t;
+  for (int i = 0; i < 3; ++i) {
+    row.e[i] = e[i];
+    row.eTrue[i] = eTrue[i];
+    row.n[i] = nT[i];
+    row.nHat[i] = nHat[i];
+    row.p[i] = fMe[i][3];
+    row.tu[i] = tu[i];
+  }
+  for (int i = 0; i < 6; ++i) row.v[i] = v[i];
+  for (unsigned int i = 0; i < N; ++i) {
+    row.delta[i] = delta[i];
+    row.deltaTrue[i] = deltaTrue[i];
+  }
+  row.normalErrorDeg = vpCaseNormalEstimate::angleDeg(nT, nHat);
+  row.criterion = stab.criterion();
+  row.lambdaMin = stab.lambdaMin();
+  row.minReEig = stab.minReEig();
+  if (row.withJoints())
+    for (int i = 0; i < 7; ++i) row.q[i] = q[i];
+  if (!row.allFinite()) {
     stop(vpRunStatus::NonFinite, "non-finite value" + at(t));
     return false;
   }
-  if (log.isOpen()) {
-    log.add(row, c);
-    log.endRow();
-  }
+  if (log.isOpen()) log.addRow(row);
   ++res.steps;
   res.tEnd = t;
   res.finalErrorTrue = eTrue.norm();

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 #include <casestudy/vpCsvLog.h>
 
-#include <charconv>
+#include <casestudy/vpNumberText.h>
 #include <stdexcept>
 
 namespace
@@ -30,7 +30,7 @@ void vpCsvLog::open(const std::string &path, const std::vector<std::string> &col
 
 void vpCsvLog::add(double x)
 {
-  // Shortest representation that reads back to the same double (std::to_chars: exact, locale-free,
+  // Shortest representation that reads back to the same double (vpNumberText: exact, locale-free,
   // deterministic, and several times cheaper than printf("%.17g")), written in place.
   if (m_inRow >= m_columns) {  // too many values: counted, not written; endRow() reports it
     ++m_inRow;
@@ -38,8 +38,7 @@ void vpCsvLog::add(double x)
   }
   char *p = m_line.data() + m_length;
   if (m_inRow) *p++ = ',';
-  const std::to_chars_result r = std::to_chars(p, m_line.data() + m_line.size() - 1, x);
-  m_length = static_cast<std::size_t>(r.ptr - m_line.data());
+  m_length = static_cast<std::size_t>(vpNumberText(p, m_line.data() + m_line.size() - 1, x) - m_line.data());
   ++m_inRow;
 }
 
@@ -69,17 +68,11 @@ void vpCsvLog::close()
 
 std::vector<std::string> vpCsvLog::runColumns(int nSensors, bool withJoints)
 {
-  std::vector<std::string> c{"t"};
-  for (int i = 1; i <= 3; ++i) c.push_back("e_" + std::to_string(i));
-  for (int i = 1; i <= 3; ++i) c.push_back("e_true_" + std::to_string(i));
-  for (const char *k : {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"}) c.push_back(k);
-  for (int i = 1; i <= nSensors; ++i) c.push_back("delta_" + std::to_string(i));
-  for (int i = 1; i <= nSensors; ++i) c.push_back("delta_true_" + std::to_string(i));
-  for (const char *k : {"n_x", "n_y", "n_z", "nhat_x", "nhat_y", "nhat_z", "normal_error_deg", "criterion", "lambda_min",
-                        "min_re_eig"})
-    c.push_back(k);
-  if (withJoints)
-    for (int i = 1; i <= 7; ++i) c.push_back("q_" + std::to_string(i));
-  for (const char *k : {"p_x", "p_y", "p_z", "tu_x", "tu_y", "tu_z"}) c.push_back(k);
-  return c;
+  return vpRunRow::columns(static_cast<unsigned int>(nSensors), withJoints);
+}
+
+void vpCsvLog::addRow(const vpRunRow &row)
+{
+  row.forEachColumn([this](const char *, int, double x) { add(x); });
+  endRow();
 }

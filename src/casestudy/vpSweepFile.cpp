@@ -8,6 +8,7 @@
 
 #include "vpSweepDetail.h"
 #include "vpYamlRead.h"
+#include <casestudy/vpNumberText.h>
 
 #include <charconv>
 #include <cmath>
@@ -20,12 +21,7 @@ using namespace vpYamlRead;
 namespace vpSweepDetail
 {
 // Shortest text that reads back to the same double (as vpCsvLog).
-std::string num(double x)
-{
-  char buf[32];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof(buf), x);
-  return std::string(buf, r.ptr);
-}
+std::string num(double x) { return vpNumberText(x); }
 
 // A value of an axis: a scalar that fits in a CSV field.
 bool csvSafe(const std::string &s)

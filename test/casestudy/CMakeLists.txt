@@ -49,3 +49,6 @@ vpprox_add_gtest(test_casestudy_dynamics TIMEOUT 300 SOURCES test_dynamics.cpp L
 # vpprox_domain's engine: the domain file, the certificate problem of a case, certificates against
 # the reduced dynamics and the kinematic plant started inside them.
 vpprox_add_gtest(test_casestudy_domain TIMEOUT 300 SOURCES test_domain.cpp LIBS casestudy)
+# The set-up shared by runs, the prediction and the reduced dynamics (vpCaseSetup), and the run
+# CSV's row (vpRunRow): a few runs of 0.05-1 simulated s on both plants.
+vpprox_add_gtest(test_casestudy_setup TIMEOUT 120 SOURCES test_setup.cpp LIBS casestudy)

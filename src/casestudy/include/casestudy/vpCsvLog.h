@@ -3,7 +3,7 @@
   \file vpCsvLog.h
   \brief CSV writer of the case-study runs (the contract of the README, section "CSV output").
   Fixed column set per run, one row per control step. Numbers are printed in the shortest form
-  that reads back to the same double (std::to_chars: exact and locale-free, so the same run gives
+  that reads back to the same double (vpNumberText: exact and locale-free, so the same run gives
   the same bytes).
 
   The file is written through vpAtomicFile: rows go to a temporary in the same folder, each row
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <casestudy/vpOutputFile.h>
+#include <casestudy/vpRunRow.h>
 
 class vpCsvLog
 {
@@ -35,6 +36,8 @@ public:
   /*! Appends one value to the current row (in column order). */
   void add(double x);
   void add(const double *x, int n);
+  /*! Appends the values of \p row in its column order and ends the row (endRow()). */
+  void addRow(const vpRunRow &row);
   /*! Ends the row, checks its width and writes it to the temporary.
       \throw std::logic_error on a width mismatch, vpWriteError when the write fails. */
   void endRow();
@@ -48,7 +51,7 @@ public:
   std::size_t columnCount() const { return m_columns; }
 
   /*! The column names of a run with \p nSensors sensors (README contract); q_1..q_7 only
-      \p withJoints (the kinematic plant has no joints). */
+      \p withJoints (the kinematic plant has no joints): vpRunRow::columns. */
   static std::vector<std::string> runColumns(int nSensors, bool withJoints = true);
 
 private:
