@@ -606,6 +606,22 @@ inline int secondDocumentLine(const std::string &text)
   return parser.HandleNextDocument(events) ? std::max(1, events.line) : 0;
 }
 
+/*! False when \p text cannot hold a second document, so that secondDocumentLine() would return 0:
+    a second document needs a line that starts with a document marker ("---", "...") or a
+    directive ("%"), or a byte-order mark after the first byte; without any, the text is one
+    document, which YAML::Load has read whole. (Conservative: any such line gives true.) */
+inline bool mayHoldSecondDocument(const std::string &text)
+{
+  if (text.find("\xEF\xBB\xBF", 1) != std::string::npos) return true;
+  for (std::size_t i = 0; i < text.size();) {
+    if (text.compare(i, 3, "---") == 0 || text.compare(i, 3, "...") == 0 || text[i] == '%') return true;
+    const std::size_t eol = text.find_first_of("\r\n", i);
+    if (eol == std::string::npos) break;
+    i = eol + 1;
+  }
+  return false;
+}
+
 inline YAML::Node parseYaml(const std::string &text, const std::string &name)
 {
   checkNesting(text, name);
@@ -615,7 +631,9 @@ inline YAML::Node parseYaml(const std::string &text, const std::string &name)
   int second = 0;
   try {
     doc = YAML::Load(text);
-    second = secondDocumentLine(text);
+    // The events walked again only when a second document is possible (a sweep parses its
+    // configuration once per point: the second walk was half of that).
+    second = mayHoldSecondDocument(text) ? secondDocumentLine(text) : 0;
   } catch (const YAML::Exception &e) {
     if (e.mark.line >= 0)
       throw Error(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
