@@ -52,3 +52,6 @@ vpprox_add_gtest(test_casestudy_domain TIMEOUT 300 SOURCES test_domain.cpp LIBS 
 # The calibration (vpprox_calibrate's engine): the calibrated array file's round trip, the
 # estimated_array_file key's and the plan file's refusals, the shipped plan on the simulated Panda.
 vpprox_add_gtest(test_casestudy_calibration TIMEOUT 120 SOURCES test_calibration.cpp LIBS casestudy)
+# The set-up shared by runs, the prediction and the reduced dynamics (vpCaseSetup), and the run
+# CSV's row (vpRunRow): a few runs of 0.05-1 simulated s on both plants.
+vpprox_add_gtest(test_casestudy_setup TIMEOUT 120 SOURCES test_setup.cpp LIBS casestudy)
