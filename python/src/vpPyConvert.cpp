@@ -173,6 +173,7 @@ const char *proximityCodeName(int c)
   case vpProximityException::axisNotUnit: return "axisNotUnit";
   case vpProximityException::noFacingPlane: return "noFacingPlane";
   case vpProximityException::nonFinite: return "nonFinite";
+  case vpProximityException::unidentifiable: return "unidentifiable";
   default: return "";
   }
 }

@@ -11,6 +11,7 @@
 #include <visp3/vs/vpAdaptiveGain.h>
 
 #include <visp_proximity/vpProximityArray.h>
+#include <visp_proximity/vpProximityCalibration.h>
 #include <visp_proximity/vpProximityCertificate.h>
 #include <visp_proximity/vpProximityException.h>
 #include <visp_proximity/vpProximityPlaneEstimator.h>
@@ -191,6 +192,98 @@ void bindCertificate(py::module_ &m)
           "M"_a, "The symmetric P with M^T P + P M = 2 I, or None when M has an eigenvalue with Re <= 0.");
 }
 }  // namespace
+
+void bindCalibration(py::module_ &m)
+{
+  using C = vpProximityCalibration;
+  py::class_<vpProximityCalibrationSample>(m, "ProximityCalibrationSample",
+                                            "One sample: the pose fMe of F_E in F_F (4x4) and the N readings (m).")
+      .def(py::init([](const py::object &fMe, const py::object &delta, unsigned int plane) {
+             vpProximityCalibrationSample smp;
+             smp.fMe = toHomogeneous(fMe, "fMe");
+             smp.delta = toColVector(delta, "delta");
+             smp.plane = plane;
+             return smp;
+           }),
+           "fMe"_a, "delta"_a, "plane"_a = 0u)
+      .def_property_readonly("fMe", [](const vpProximityCalibrationSample &s) { return toNumpy(s.fMe); })
+      .def_property_readonly("delta", [](const vpProximityCalibrationSample &s) { return toNumpy(s.delta); })
+      .def_readonly("plane", &vpProximityCalibrationSample::plane, "index of the plane the sample sees");
+  py::class_<vpProximityCalibrationPlane>(m, "ProximityCalibrationPlane", "A plane n . x + D = 0 of F_F.")
+      .def(py::init([](const py::object &normal, double offset) {
+             vpProximityCalibrationPlane p;
+             p.normal = toColVector(normal, "normal", 3);
+             p.offset = toFinite(offset, "offset");
+             return p;
+           }),
+           "normal"_a, "offset"_a)
+      .def_property_readonly("normal", [](const vpProximityCalibrationPlane &p) { return toNumpy(p.normal); })
+      .def_readonly("offset", &vpProximityCalibrationPlane::offset, "D (m)");
+  py::class_<C> calib(m, "ProximityCalibration",
+                      "The array's extrinsics (rings or any layout), the planes and optional range offsets from "
+                      "robot poses and readings, by Levenberg-Marquardt on point-on-plane residuals, with the "
+                      "covariance and the identifiability of the plan (vpProximityCalibration).");
+  py::enum_<C::Model>(calib, "Model", "The extrinsics' parameterisation.")
+      .value("RING", C::RING, "(alpha_i, r_i, d_i) on rings, eq. (8)")
+      .value("GENERAL", C::GENERAL, "origin and unit axis in F_E");
+  py::enum_<C::Residual>(calib, "Residual", "The residual minimised.")
+      .value("RANGE", C::RANGE, "along the ray: predicted minus measured reading (m)")
+      .value("POINT_TO_PLANE", C::POINT_TO_PLANE, "normal to the plane (m)");
+  py::class_<C::Options>(calib, "Options", "Choices of a calibration.")
+      .def(py::init<>())
+      .def_readwrite("model", &C::Options::model)
+      .def_readwrite("rangeOffsets", &C::Options::rangeOffsets, "estimate a range offset b_i per sensor")
+      .def_readwrite("residual", &C::Options::residual)
+      .def_readwrite("fixed", &C::Options::fixed, "parameters held at their initial value")
+      .def_readwrite("rankTolerance", &C::Options::rankTolerance)
+      .def_readwrite("maxEvaluations", &C::Options::maxEvaluations)
+      .def_readwrite("tolerance", &C::Options::tolerance);
+  py::class_<C::Result>(calib, "Result", "The outcome of solve().")
+      .def_readonly("rings", &C::Result::rings)
+      .def_readonly("sensors", &C::Result::sensors)
+      .def_readonly("planes", &C::Result::planes)
+      .def_readonly("rangeOffsets", &C::Result::rangeOffsets)
+      .def_readonly("names", &C::Result::names)
+      .def_property_readonly("parameters", [](const C::Result &r) { return toNumpy(r.parameters); })
+      .def_property_readonly("stdDev", [](const C::Result &r) { return toNumpy(r.stdDev); })
+      .def_property_readonly("covariance", [](const C::Result &r) { return toNumpy(r.covariance); })
+      .def_readonly("sigma", &C::Result::sigma)
+      .def_readonly("residualRms", &C::Result::residualRms)
+      .def_property_readonly("residuals", [](const C::Result &r) { return toNumpy(r.residuals); })
+      .def_property_readonly("singularValues", [](const C::Result &r) { return toNumpy(r.singularValues); })
+      .def_property_readonly("singularValuesInitial", [](const C::Result &r) { return toNumpy(r.singularValuesInitial); })
+      .def_readonly("weakest", &C::Result::weakest)
+      .def_readonly("iterations", &C::Result::iterations)
+      .def_readonly("status", &C::Result::status);
+  calib
+      .def(py::init<const vpProximityArray &, const std::vector<vpProximityCalibrationPlane> &, const C::Options &>(),
+           "initial"_a, "initialPlanes"_a, "options"_a = C::Options())
+      .def(
+          "solve",
+          [](const C &c, const std::vector<vpProximityCalibrationSample> &samples) {
+            py::gil_scoped_release release;
+            return c.solve(samples);
+          },
+          "samples"_a, "Estimates the parameters from the samples (refusals: ProximityError with its code).")
+      .def("calibratedArray", &C::calibratedArray, "result"_a, "The calibrated array (the initial array's C).")
+      .def("parameterNames", &C::parameterNames)
+      .def("parameterCount", &C::parameterCount)
+      .def("initialParameters", [](const C &c) { return toNumpy(c.initialParameters()); })
+      .def(
+          "residuals",
+          [](const C &c, const py::object &x, const std::vector<vpProximityCalibrationSample> &samples) {
+            return toNumpy(c.residuals(toColVector(x, "x", c.parameterCount()), samples));
+          },
+          "x"_a, "samples"_a)
+      .def(
+          "jacobian",
+          [](const C &c, const py::object &x, const std::vector<vpProximityCalibrationSample> &samples) {
+            return toNumpy(c.jacobian(toColVector(x, "x", c.parameterCount()), samples));
+          },
+          "x"_a, "samples"_a, "The analytic Jacobian (K N x p) of residuals() at x.")
+      .def("selectDOptimal", &C::selectDOptimal, "candidates"_a, "K"_a,
+           "D-optimal plan: the indices of K of the candidates, in the order chosen.");
+}
 
 void bindServo(py::module_ &m)
 {
@@ -557,5 +650,6 @@ void bindServo(py::module_ &m)
                   "Closed-form criterion of eq. (37)-(38) (new law).");
 
   bindCertificate(m);
+  bindCalibration(m);
 }
 }  // namespace vpPy

@@ -258,6 +258,173 @@ class ProximityArray:
     def withSensors(self, sensors: List[ThinFieldSensor]) -> ProximityArray:
         ...
 
+class ProximityCalibration:
+    """The array's extrinsics (rings or any layout), the planes and optional range offsets from robot poses and readings, by Levenberg-Marquardt on point-on-plane residuals, with the covariance and the identifiability of the plan (vpProximityCalibration)."""
+    class Model:
+        """The extrinsics' parameterisation.
+        
+        Members:
+        
+          RING : (alpha_i, r_i, d_i) on rings, eq. (8)
+        
+          GENERAL : origin and unit axis in F_E"""
+        RING: ClassVar[Model]
+        GENERAL: ClassVar[Model]
+        def __init__(self, value: int) -> None: ...
+        def __int__(self) -> int: ...
+        @property
+        def name(self) -> str: ...
+        @property
+        def value(self) -> int: ...
+    class Options:
+        """Choices of a calibration."""
+        def __init__(self) -> None:
+            ...
+        @property
+        def fixed(self) -> List[str]:
+            """parameters held at their initial value"""
+        @fixed.setter
+        def fixed(self, value: List[str]) -> None: ...
+        @property
+        def maxEvaluations(self) -> int:
+            ...
+        @maxEvaluations.setter
+        def maxEvaluations(self, value: int) -> None: ...
+        @property
+        def model(self) -> ProximityCalibration.Model:
+            ...
+        @model.setter
+        def model(self, value: ProximityCalibration.Model) -> None: ...
+        @property
+        def rangeOffsets(self) -> bool:
+            """estimate a range offset b_i per sensor"""
+        @rangeOffsets.setter
+        def rangeOffsets(self, value: bool) -> None: ...
+        @property
+        def rankTolerance(self) -> float:
+            ...
+        @rankTolerance.setter
+        def rankTolerance(self, value: float) -> None: ...
+        @property
+        def residual(self) -> ProximityCalibration.Residual:
+            ...
+        @residual.setter
+        def residual(self, value: ProximityCalibration.Residual) -> None: ...
+        @property
+        def tolerance(self) -> float:
+            ...
+        @tolerance.setter
+        def tolerance(self, value: float) -> None: ...
+    class Residual:
+        """The residual minimised.
+        
+        Members:
+        
+          RANGE : along the ray: predicted minus measured reading (m)
+        
+          POINT_TO_PLANE : normal to the plane (m)"""
+        RANGE: ClassVar[Residual]
+        POINT_TO_PLANE: ClassVar[Residual]
+        def __init__(self, value: int) -> None: ...
+        def __int__(self) -> int: ...
+        @property
+        def name(self) -> str: ...
+        @property
+        def value(self) -> int: ...
+    class Result:
+        """The outcome of solve()."""
+        @property
+        def covariance(self) -> NDArray[numpy.float64]:
+            ...
+        @property
+        def iterations(self) -> int:
+            ...
+        @property
+        def names(self) -> List[str]:
+            ...
+        @property
+        def parameters(self) -> NDArray[numpy.float64]:
+            ...
+        @property
+        def planes(self) -> List[ProximityCalibrationPlane]:
+            ...
+        @property
+        def rangeOffsets(self) -> List[float]:
+            ...
+        @property
+        def residualRms(self) -> float:
+            ...
+        @property
+        def residuals(self) -> NDArray[numpy.float64]:
+            ...
+        @property
+        def rings(self) -> List[RingExtrinsics]:
+            ...
+        @property
+        def sensors(self) -> List[ThinFieldSensor]:
+            ...
+        @property
+        def sigma(self) -> float:
+            ...
+        @property
+        def singularValues(self) -> NDArray[numpy.float64]:
+            ...
+        @property
+        def singularValuesInitial(self) -> NDArray[numpy.float64]:
+            ...
+        @property
+        def status(self) -> int:
+            ...
+        @property
+        def stdDev(self) -> NDArray[numpy.float64]:
+            ...
+        @property
+        def weakest(self) -> str:
+            ...
+    def __init__(self, initial: ProximityArray, initialPlanes: List[ProximityCalibrationPlane], options: ProximityCalibration.Options = ...) -> None:
+        ...
+    def calibratedArray(self, result: ProximityCalibration.Result) -> ProximityArray:
+        """The calibrated array (the initial array's C)."""
+    def initialParameters(self) -> NDArray[numpy.float64]:
+        ...
+    def jacobian(self, x: ArrayLike, samples: List[ProximityCalibrationSample]) -> NDArray[numpy.float64]:
+        """The analytic Jacobian (K N x p) of residuals() at x."""
+    def parameterCount(self) -> int:
+        ...
+    def parameterNames(self) -> List[str]:
+        ...
+    def residuals(self, x: ArrayLike, samples: List[ProximityCalibrationSample]) -> NDArray[numpy.float64]:
+        ...
+    def selectDOptimal(self, candidates: List[ProximityCalibrationSample], K: int) -> List[int]:
+        """D-optimal plan: the indices of K of the candidates, in the order chosen."""
+    def solve(self, samples: List[ProximityCalibrationSample]) -> ProximityCalibration.Result:
+        """Estimates the parameters from the samples (refusals: ProximityError with its code)."""
+
+class ProximityCalibrationPlane:
+    """A plane n . x + D = 0 of F_F."""
+    def __init__(self, normal: ArrayLike, offset: float) -> None:
+        ...
+    @property
+    def normal(self) -> NDArray[numpy.float64]:
+        ...
+    @property
+    def offset(self) -> float:
+        """D (m)"""
+
+class ProximityCalibrationSample:
+    """One sample: the pose fMe of F_E in F_F (4x4) and the N readings (m)."""
+    def __init__(self, fMe: ArrayLike, delta: ArrayLike, plane: int = ...) -> None:
+        ...
+    @property
+    def delta(self) -> NDArray[numpy.float64]:
+        ...
+    @property
+    def fMe(self) -> NDArray[numpy.float64]:
+        ...
+    @property
+    def plane(self) -> int:
+        """index of the plane the sample sees"""
+
 class ProximityCertificate:
     """Lyapunov certificates of convergence over a region of initial planes x = (D, rx, rz), for a nominal model or every model error in a box (robust). Angles in degrees, distances in metres. The plane n . p + D = 0 with n = R^T (0, 1, 0), R = Rxyz(rx, 0, rz); (D*, 0, 0) is the goal."""
     class ErrorBox:
