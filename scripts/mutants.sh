@@ -127,6 +127,11 @@ mutant pred-initial-R-n      $PRED "test_casestudy_prediction" 's/const vpColVec
 mutant pred-desired-at-initial $PRED "test_casestudy_prediction" 's/const vpPlane plane = vpCasePosePlane(cfg, pose);/const vpPlane plane = vpCasePosePlane(cfg, vpCasePose::initial);/'
 mutant pred-interaction-ignored $PRED "test_casestudy_prediction" 's/cfg\.control\.interaction == vpCaseInteraction::desired ? \&deltaStar : nullptr/nullptr/'
 mutant fit-first-three-hits  src/proximity/vpProximityPlaneEstimator.cpp "test_proximity_plane_estimator" 's/^\(\s*\)n = tlsNormal(Q);/\1n = (Q.col(1) - Q.col(0)).cross(Q.col(2) - Q.col(0)).normalized();/'
+# The joint-space command (test_casestudy_joint_space: the logged twist and criterion recomputed from
+# the paper's model): the criterion of the twist law's inverse L^+ instead of the joint-space law's
+# W J^+; the logged twist eJe q_dot without its angular part.
+mutant joint-criterion-twist-inverse $LOOP "test_casestudy_joint_space" 's/jointSpace ? vpProximityStability::evaluate(trueArray, deltaTrue, nT, task\.getCartesianInverse(), stab)/false ? vpProximityStability::evaluate(trueArray, deltaTrue, nT, task.getCartesianInverse(), stab)/'
+mutant joint-twist-no-angular      $LOOP "test_casestudy_joint_space" 's/for (unsigned int r = 0; r < 6; ++r) {/for (unsigned int r = 0; r < 3; ++r) {/'
 
 # ---- the copy and its baseline --------------------------------------------------------------
 echo "mutants: copying $root to $src"

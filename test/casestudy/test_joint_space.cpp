@@ -7,6 +7,9 @@
 //    avoidance in the null space of the task lets it converge;
 //  - the secondary task leaves de/dt unchanged to first order, at the Panda's own Jacobian where
 //    the paper's run stopped (J q_dot2 = 0 while q_dot2 is not);
+//  - the logged twist and criterion of a joint-space run, recomputed row by row from the paper's
+//    model written out in vpTestPaperModel.h: the twist is eJe(q) q_dot (linear and angular parts),
+//    the criterion that of M = L_e W J^+ (the joint-space law's inverse, not the twist law's L^_e^+);
 //  - robot.ik_seed: max_margin reaches the initial pose, never has a smaller joint-limit margin than
 //    q0's solution, and finds a larger one when q0 is a poor seed.
 #include <casestudy/vpCaseConfig.h>
@@ -18,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "vpTestCaseStudy.h"
+#include "vpTestPaperModel.h"
 #include "vpTestTempDir.h"
 
 #include <algorithm>
@@ -144,6 +148,92 @@ TEST(JointSpaceRun, TheSecondaryTaskDoesNotMoveTheTaskError)
   EXPECT_LT(de2.frobeniusNorm(), 1e-12 * task.getTaskJacobian().frobeniusNorm() * qdot2.frobeniusNorm())
     << "J q_dot2 = " << de2.t();
   EXPECT_GT(de1.frobeniusNorm(), 1e3 * de2.frobeniusNorm());  // the primary task does move e
+}
+
+/* A joint-space run's output against the paper's model written out (vpTestPaperModel.h), not the
+   library's: case II (every model error of Tables II-III and theta), classical law, both arrays, on
+   the Bullet plant (the kinematic plant has no joints), 2 s with the paper's noise. For every row,
+   from its logged q, readings delta, delta_true, normals n_T, n^_T and error e:
+   - e = C (delta - delta*), delta* the true array's readings at the desired pose;
+   - W = eJe(q) (the robot model's Jacobian of F_E, EVe = I), J = L^_e W with L^_e of the estimated
+     sensors at delta and n^_T (eq. (7), (10)), J^+ its pseudo-inverse computed numerically, and
+     q_dot = -lambda J^+ e (the classical law in joint space): the logged twist (v, omega) is
+     W q_dot, both its linear and its angular part;
+   - the logged criterion and lambda_min are those of M = L_e W J^+ (eq. (14), (16)-(18); L_e of the
+     true sensors at delta_true and n_T), the closed loop of the joint-space law. The twist law's
+     M = L_e L^_e^+ differs from it (W W^T is not I_6) by more than 1e-3 somewhere in each run, and
+     the angular part of the twist exceeds 1e-3 rad/s: a criterion of the wrong inverse or a twist
+     without its angular part fails these checks by far more than their tolerances. The largest
+     differences found are printed. */
+TEST(JointSpaceRun, LoggedTwistAndCriterionAreThoseOfTheJointSpaceLaw)
+{
+  using namespace vpprox_test::paper;
+  using MatX = Eigen::MatrixXd;
+  TempDir dir("logged");
+  const vpCaseConfig cfg = paperConfig({"control.command=joint_velocities", "control.duration_s=2"});
+  const vpCaseScene scene(cfg);
+  const int caseId = 2;
+  const vpCaseDefinition &k = cfg.caseById(caseId);
+  for (const char *arrayName : {"minimal", "redundant"}) {
+    SCOPED_TRACE(arrayName);
+    const std::string csv = (dir / (std::string(arrayName) + ".csv")).string();
+    const vpRunResult res = runCase(cfg, runSpec(caseId, arrayName, vpCaseLaw::classical, vpCasePlantKind::bullet, csv));
+    const CsvTable c = readCsvTable(csv);
+    ASSERT_GT(c.size(), 100u) << res.message;
+    const vpCaseArrayConfig &a = cfg.array(arrayName);
+    const vpCaseModelError err = k.modelError(a.name, a.sensors.size());
+    const std::vector<Sensor> sTrue = sensorsOf(a), sEst = sensorsOf(a, &err);
+    const MatX C = cOf(a);
+    const Eigen::VectorXd deltaStar = readings(sTrue, Plane{Vec3(0.0, 1.0, 0.0), cfg.desired_distance_m});
+    const int n = static_cast<int>(a.sensors.size());
+    double eDiff = 0.0, vDiff = 0.0, vMax = 0.0, wMax = 0.0, critDiff = 0.0, lambdaDiff = 0.0, twistLawDiff = 0.0;
+    for (std::size_t r = 0; r < c.size(); ++r) {
+      vpColVector q(7);
+      for (int j = 0; j < 7; ++j) q[j] = c.at(r, "q_", j + 1);
+      Eigen::VectorXd delta(n), deltaTrue(n);
+      for (int i = 0; i < n; ++i) {
+        delta(i) = c.at(r, "delta_", i + 1);
+        deltaTrue(i) = c.at(r, "delta_true_", i + 1);
+      }
+      const Vec3 nT(c.at(r, "n_x"), c.at(r, "n_y"), c.at(r, "n_z"));
+      const Vec3 nHat(c.at(r, "nhat_x"), c.at(r, "nhat_y"), c.at(r, "nhat_z"));
+      const Vec3 e(c.at(r, "e_1"), c.at(r, "e_2"), c.at(r, "e_3"));
+      eDiff = std::max(eDiff, (e - C * (delta - deltaStar)).cwiseAbs().maxCoeff());
+
+      const vpMatrix eJe = scene.model().get_eJe(q, scene.flMe());
+      MatX W(6, 7);
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 7; ++j) W(i, j) = eJe[static_cast<unsigned int>(i)][static_cast<unsigned int>(j)];
+      const Interaction est = interaction(sEst, C, delta, nHat);
+      const Interaction truth = interaction(sTrue, C, deltaTrue, nT);
+      const MatX J = est.L * W;
+      const MatX Jplus = Eigen::CompleteOrthogonalDecomposition<MatX>(J).pseudoInverse();
+      const Eigen::VectorXd qdot = -cfg.control.lambda * Jplus * e;
+      const Eigen::VectorXd twist = W * qdot;
+      const char *const cols[6] = {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"};
+      for (int i = 0; i < 6; ++i) {
+        vDiff = std::max(vDiff, std::fabs(c.at(r, cols[i]) - twist(i)));
+        double &largest = i < 3 ? vMax : wMax;
+        largest = std::max(largest, std::fabs(twist(i)));
+      }
+      const Gershgorin joint = gershgorin(Mat3(truth.L * W * Jplus));
+      const Gershgorin cartesian = gershgorin(Mat3(truth.L * pseudoInverse(est.L)));
+      critDiff = std::max(critDiff, std::fabs(c.at(r, "criterion") - joint.criterion));
+      lambdaDiff = std::max(lambdaDiff, std::fabs(c.at(r, "lambda_min") - joint.lambdaMin));
+      twistLawDiff = std::max(twistLawDiff, std::fabs(joint.criterion - cartesian.criterion));
+    }
+    std::printf("[ info ] case II, %s, classical, joint space, %zu rows: max |e - C (delta - delta*)| %.3g m, "
+                "max |v - W q_dot| %.3g (max |v| %.3g m/s, max |omega| %.3g rad/s), max |criterion - that of L_e W J^+| "
+                "%.3g, max |lambda_min - that of L_e W J^+| %.3g; the twist law's criterion differs by up to %.3g\n",
+                arrayName, c.size(), eDiff, vDiff, vMax, wMax, critDiff, lambdaDiff, twistLawDiff);
+    EXPECT_LT(eDiff, 1e-12);
+    EXPECT_LT(vDiff, 1e-9 * vMax);
+    EXPECT_LT(critDiff, 1e-9);
+    EXPECT_LT(lambdaDiff, 1e-9);
+    // The checks can fail: the wrong inverse and a missing angular part would show.
+    EXPECT_GT(twistLawDiff, 1e-3);
+    EXPECT_GT(wMax, 1e-3);
+  }
 }
 
 TEST(IkSeedRule, MaxMarginReachesThePoseWithTheLargestMargin)
