@@ -50,4 +50,10 @@ if(NOT VPPROX_SANITIZE)
   add_test(NAME sweep_mpi COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep_mpi.sh $<TARGET_FILE:vpprox_sweep>
                                   ${PROJECT_SOURCE_DIR})
   set_tests_properties(sweep_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # A rank lost before anything was written: rank 0 says nothing was kept (not a journal that does
+  # not exist), and writes nothing.
+  add_test(NAME sweep_mpi_rank_lost_early
+           COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep_mpi_rank_lost_early.sh $<TARGET_FILE:vpprox_sweep>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_mpi_rank_lost_early PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
