@@ -85,6 +85,10 @@ mutant snapshot-final-stale  $LOOP "test_casestudy_app" '/I\.plant->sensors()\.o
 # The renderer: capsules drawn too thick at one end; everything drawn 6 px right of its projection.
 mutant render-radius         src/sim/vpSceneRenderer.cpp "test_renderer" 's/pr\.ra = m_focal \* c\.radius \/ cA\[2\];/pr.ra = 1.5 * m_focal * c.radius \/ cA[2];/'
 mutant render-shift          src/sim/vpSceneRenderer.cpp "test_renderer" 's/return cv::Point2d(0\.5 \* vp\.width + m_focal \* c\[0\] \/ c\[2\],/return cv::Point2d(6.0 + 0.5 * vp.width + m_focal * c[0] \/ c[2],/'
+# A symbolic link at a PNG's or a video's name (planted before, or while the video is written)
+# followed instead of refused (test_renderer).
+mutant png-link-followed     src/sim/vpSceneRenderer.cpp "test_renderer" '/bool vpSceneRenderer::writePng/,/^}/s/const std::string refused = refusedTarget(path);/const std::string refused;/'
+mutant video-link-planted-followed src/sim/vpSceneRenderer.cpp "test_renderer" '/bool vpSceneVideoWriter::finish/,/^}/s/const std::string refused = refusedTarget(path);/const std::string refused;/'
 # The servo law (test_proximity_servo's OutputIsTheLawOrTheRightException): the classical law's
 # velocity through the generalized inverse (not minimum-norm).
 mutant classical-uses-lminus src/proximity/vpServoProximity.cpp "test_proximity_servo" 's/m_usedPlus = m_law == CLASSICAL_PSEUDO_INVERSE;/m_usedPlus = false;/'

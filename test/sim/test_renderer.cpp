@@ -5,12 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+
+#include <unistd.h>
 
 #include <visp_proximity/sim/vpSceneRenderer.h>
 #include <visp_proximity/vpProximityException.h>
@@ -443,6 +448,51 @@ TEST(SceneVideoWriter, WritesFramesReadableByVideoCapture)
   }
   EXPECT_EQ(frames, 5);
   std::remove(path.c_str());
+}
+
+/* A symbolic link at an output's name is refused and never followed: a PNG written onto a link, a
+   video opened onto one, and a video whose name becomes a link while it is being written (planted
+   between open() and finish()) all fail with a message naming the link; the link and the file it
+   points to stay as they were, and no temporary is left in the folder. */
+TEST(SceneVideoWriter, LinksAtTheOutputNameAreRefusedNeverFollowed)
+{
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(testing::TempDir()) / ("vpprox_links_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path precious = dir / "precious.txt";
+  std::ofstream(precious) << "keep me\n";
+  auto bytes = [](const fs::path &f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  auto expectUntouched = [&](const fs::path &link, const std::string &error) {
+    EXPECT_NE(error.find("symbolic link"), std::string::npos) << error;
+    EXPECT_NE(error.find(link.string()), std::string::npos) << error;
+    EXPECT_TRUE(fs::is_symlink(link)) << link;
+    EXPECT_EQ(bytes(precious), "keep me\n");
+    std::size_t entries = 0;
+    for ([[maybe_unused]] const fs::directory_entry &e : fs::directory_iterator(dir)) ++entries;
+    EXPECT_EQ(entries, 3u) << "a temporary left beside the links";  // precious.txt and the two links
+  };
+  const vpSceneRenderer renderer;
+  const fs::path png = dir / "snapshot.png";
+  fs::create_symlink(precious, png);
+  EXPECT_FALSE(renderer.writePng(syntheticScene(), png.string()));
+  const fs::path avi = dir / "video.avi";
+  {
+    vpSceneVideoWriter video;
+    if (!video.open(avi.string(), 10.0, cv::Size(320, 240))) GTEST_SKIP() << "video writer unavailable: " << video.lastError();
+    video.add(syntheticScene());
+    fs::create_symlink(precious, avi);  // planted while the video is being written
+    EXPECT_FALSE(video.finish());
+    expectUntouched(avi, video.lastError());
+    vpSceneVideoWriter again;
+    EXPECT_FALSE(again.open(avi.string(), 10.0, cv::Size(320, 240)));
+    expectUntouched(avi, again.lastError());
+  }
+  expectUntouched(png, renderer.lastError());
+  fs::remove_all(dir);
 }
 
 TEST(SceneVideoWriter, RejectsBadArgumentsWithAMessage)
