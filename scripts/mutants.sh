@@ -14,6 +14,9 @@
 # a test that passes on the unmutated copy fails (or a binary crashes, times out or does not
 # build); it survives otherwise. The tree under test is never modified.
 set -euo pipefail
+# The whole script is one { ... } group, read by bash before it runs: editing this file during a
+# run (an hour for the whole list) cannot change the running one.
+{
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 work="${MUTANTS_DIR:-$(mktemp -d /tmp/vpprox-mutants.XXXXXX)}"
@@ -167,7 +170,7 @@ run_target() {
   [ -n "$bin" ] || { echo "no binary for $1" >&2; return 99; }
   local out="$2.out" rc=0
   (cd "$build" && timeout 900 "$bin" > "$out" 2>&1) || rc=$?
-  grep -E '^\[  FAILED  \] [A-Za-z0-9_]+\.[A-Za-z0-9_]+' "$out" | sed -E 's/^\[  FAILED  \] ([^ ]+).*/\1/' | sort -u > "$2" || true
+  grep -E '^\[  FAILED  \] [A-Za-z0-9_/]+\.[A-Za-z0-9_/]+' "$out" | sed -E 's/^\[  FAILED  \] ([^ ,]+).*/\1/' | sort -u > "$2" || true
   return $rc
 }
 
@@ -225,3 +228,5 @@ echo "mutants: ${#killed[@]} killed, ${#survived[@]} survived, ${#notapplied[@]}
 [ ${#survived[@]} -eq 0 ] || echo "survivors: ${survived[*]}"
 # A sed expression that no longer changes its file (the code moved on) is an error, not a pass.
 [ ${#notapplied[@]} -eq 0 ] || { echo "not applied: ${notapplied[*]}"; exit 1; }
+exit 0
+}
