@@ -73,7 +73,8 @@ mutant not-facing-singular   $LOOP "$CS" 's/code == vpProximityException::sensor
 mutant out-of-range-ignored  $SENS "test_sim_sensors $CS" 's/} else if (\*s > m_params\.maxRange) {/} else if (*s > 10.0 * m_params.maxRange) {/'
 mutant nonfinite-as-singular $LOOP "$CS" 's/^\(\s*\): vpRunStatus::NonFinite;$/\1: vpRunStatus::Singular;/'
 mutant kin-pose-check-off    src/casestudy/vpCasePlant.cpp "$CS" 's/if (checkFaults \&\& !finitePose())/if (false \&\& !finitePose())/'
-mutant logged-nonfinite-off  $LOOP "$CS" 's/if (!allFinite(row, c)) {/if (false) {/'
+# (Removing the check that a logged row is finite is an equivalent mutant: every column is checked
+# before it is logged; docs/mutants.md says where.)
 mutant divergence-no-floor   $LOOP "$CS" 's/std::max(res\.initialErrorTrue, 1e-3)/res.initialErrorTrue/'
 mutant divergence-floor-1cm  $LOOP "$CS" 's/std::max(res\.initialErrorTrue, 1e-3)/std::max(res.initialErrorTrue, 1e-2)/'
 mutant interaction-ignored   $LOOP "$CS" 's/cfg\.control\.interaction == vpCaseInteraction::desired ? vpServoProximity::DESIRED/false ? vpServoProximity::DESIRED/'
