@@ -14,6 +14,9 @@
 # a test that passes on the unmutated copy fails (or a binary crashes, times out or does not
 # build); it survives otherwise. The tree under test is never modified.
 set -euo pipefail
+# The whole script is one { ... } group, read by bash before it runs: editing this file during a
+# run (an hour for the whole list) cannot change the running one.
+{
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 work="${MUTANTS_DIR:-$(mktemp -d /tmp/vpprox-mutants.XXXXXX)}"
@@ -70,7 +73,8 @@ mutant not-facing-singular   $LOOP "$CS" 's/code == vpProximityException::sensor
 mutant out-of-range-ignored  $SENS "test_sim_sensors $CS" 's/} else if (\*s > m_params\.maxRange) {/} else if (*s > 10.0 * m_params.maxRange) {/'
 mutant nonfinite-as-singular $LOOP "$CS" 's/^\(\s*\): vpRunStatus::NonFinite;$/\1: vpRunStatus::Singular;/'
 mutant kin-pose-check-off    src/casestudy/vpCasePlant.cpp "$CS" 's/if (checkFaults \&\& !finitePose())/if (false \&\& !finitePose())/'
-mutant logged-nonfinite-off  $LOOP "$CS" 's/if (!allFinite(row, c)) {/if (false) {/'
+# (Removing the check that a logged row is finite is an equivalent mutant: every column is checked
+# before it is logged; docs/mutants.md says where.)
 mutant divergence-no-floor   $LOOP "$CS" 's/std::max(res\.initialErrorTrue, 1e-3)/res.initialErrorTrue/'
 mutant divergence-floor-1cm  $LOOP "$CS" 's/std::max(res\.initialErrorTrue, 1e-3)/std::max(res.initialErrorTrue, 1e-2)/'
 mutant interaction-ignored   $LOOP "$CS" 's/cfg\.control\.interaction == vpCaseInteraction::desired ? vpServoProximity::DESIRED/false ? vpServoProximity::DESIRED/'
@@ -85,6 +89,10 @@ mutant snapshot-final-stale  $LOOP "test_casestudy_app" '/I\.plant->sensors()\.o
 # The renderer: capsules drawn too thick at one end; everything drawn 6 px right of its projection.
 mutant render-radius         src/sim/vpSceneRenderer.cpp "test_renderer" 's/pr\.ra = m_focal \* c\.radius \/ cA\[2\];/pr.ra = 1.5 * m_focal * c.radius \/ cA[2];/'
 mutant render-shift          src/sim/vpSceneRenderer.cpp "test_renderer" 's/return cv::Point2d(0\.5 \* vp\.width + m_focal \* c\[0\] \/ c\[2\],/return cv::Point2d(6.0 + 0.5 * vp.width + m_focal * c[0] \/ c[2],/'
+# A symbolic link at a PNG's or a video's name (planted before, or while the video is written)
+# followed instead of refused (test_renderer).
+mutant png-link-followed     src/sim/vpSceneRenderer.cpp "test_renderer" '/bool vpSceneRenderer::writePng/,/^}/s/const std::string refused = refusedTarget(path);/const std::string refused;/'
+mutant video-link-planted-followed src/sim/vpSceneRenderer.cpp "test_renderer" '/bool vpSceneVideoWriter::finish/,/^}/s/const std::string refused = refusedTarget(path);/const std::string refused;/'
 # The servo law (test_proximity_servo's OutputIsTheLawOrTheRightException): the classical law's
 # velocity through the generalized inverse (not minimum-norm).
 mutant classical-uses-lminus src/proximity/vpServoProximity.cpp "test_proximity_servo" 's/m_usedPlus = m_law == CLASSICAL_PSEUDO_INVERSE;/m_usedPlus = false;/'
@@ -127,6 +135,11 @@ mutant pred-initial-R-n      $PRED "test_casestudy_prediction" 's/const vpColVec
 mutant pred-desired-at-initial $PRED "test_casestudy_prediction" 's/const vpPlane plane = vpCasePosePlane(cfg, pose);/const vpPlane plane = vpCasePosePlane(cfg, vpCasePose::initial);/'
 mutant pred-interaction-ignored $PRED "test_casestudy_prediction" 's/cfg\.control\.interaction == vpCaseInteraction::desired ? \&deltaStar : nullptr/nullptr/'
 mutant fit-first-three-hits  src/proximity/vpProximityPlaneEstimator.cpp "test_proximity_plane_estimator" 's/^\(\s*\)n = tlsNormal(Q);/\1n = (Q.col(1) - Q.col(0)).cross(Q.col(2) - Q.col(0)).normalized();/'
+# The joint-space command (test_casestudy_joint_space: the logged twist and criterion recomputed from
+# the paper's model): the criterion of the twist law's inverse L^+ instead of the joint-space law's
+# W J^+; the logged twist eJe q_dot without its angular part.
+mutant joint-criterion-twist-inverse $LOOP "test_casestudy_joint_space" 's/jointSpace ? vpProximityStability::evaluate(trueArray, deltaTrue, nT, task\.getCartesianInverse(), stab)/false ? vpProximityStability::evaluate(trueArray, deltaTrue, nT, task.getCartesianInverse(), stab)/'
+mutant joint-twist-no-angular      $LOOP "test_casestudy_joint_space" 's/for (unsigned int r = 0; r < 6; ++r) {/for (unsigned int r = 0; r < 3; ++r) {/'
 
 # ---- the copy and its baseline --------------------------------------------------------------
 echo "mutants: copying $root to $src"
@@ -158,7 +171,7 @@ run_target() {
   [ -n "$bin" ] || { echo "no binary for $1" >&2; return 99; }
   local out="$2.out" rc=0
   (cd "$build" && timeout 900 "$bin" > "$out" 2>&1) || rc=$?
-  grep -E '^\[  FAILED  \] [A-Za-z0-9_]+\.[A-Za-z0-9_]+' "$out" | sed -E 's/^\[  FAILED  \] ([^ ]+).*/\1/' | sort -u > "$2" || true
+  grep -E '^\[  FAILED  \] [A-Za-z0-9_/]+\.[A-Za-z0-9_/]+' "$out" | sed -E 's/^\[  FAILED  \] ([^ ,]+).*/\1/' | sort -u > "$2" || true
   return $rc
 }
 
@@ -216,3 +229,5 @@ echo "mutants: ${#killed[@]} killed, ${#survived[@]} survived, ${#notapplied[@]}
 [ ${#survived[@]} -eq 0 ] || echo "survivors: ${survived[*]}"
 # A sed expression that no longer changes its file (the code moved on) is an error, not a pass.
 [ ${#notapplied[@]} -eq 0 ] || { echo "not applied: ${notapplied[*]}"; exit 1; }
+exit 0
+}
