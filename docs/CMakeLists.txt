@@ -13,7 +13,7 @@ file(GLOB _vpprox_pages CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.md")
 install(FILES ${_vpprox_pages} DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity/docs)
 # The shipped results the pages link to: summaries, certificates and figures (PNG; the PDFs and the
 # sampled domain.csv stay in the repository).
-install(DIRECTORY sweeps domains DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity/docs
+install(DIRECTORY sweeps domains calibration DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/visp_proximity/docs
         FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.yaml")
 # The getting-started code (README, the API main page) as an installed example, with the
 # examples' own CMakeLists.txt: a user builds share/visp_proximity/examples as a project.

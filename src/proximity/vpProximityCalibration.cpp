@@ -448,15 +448,27 @@ vpColVector vpProximityCalibration::initialParameters() const
   return out;
 }
 
+namespace
+{
+// The free parameters x (checked: p entries) as an Eigen vector, the samples checked against impl.
+VecX checkedFree(const vpProximityCalibration::Impl &impl, const vpColVector &x, unsigned int p,
+                 const std::vector<vpProximityCalibrationSample> &samples)
+{
+  validateSamples(samples, impl.n, impl.planes);
+  if (x.size() != p)
+    fail(vpProximityException::badDimension, "x has " + std::to_string(x.size()) + " entries, " + std::to_string(p) + " expected");
+  VecX xe(x.size());
+  for (unsigned int k = 0; k < x.size(); ++k)
+    xe[k] = x[k];
+  return xe;
+}
+}  // namespace
+
 vpColVector vpProximityCalibration::residuals(const vpColVector &x, const std::vector<vpProximityCalibrationSample> &samples) const
 {
   const Impl impl(ringsOf(m_initial, m_options.model), m_initial.getSensors(), {}, m_planes, m_options);
-  validateSamples(samples, impl.n, impl.planes);
-  if (x.size() != parameterCount())
-    fail(vpProximityException::badDimension, "x has " + std::to_string(x.size()) + " entries, " + std::to_string(parameterCount()) + " expected");
-  VecX xe(x.size()), r;
-  for (unsigned int k = 0; k < x.size(); ++k)
-    xe[k] = x[k];
+  const VecX xe = checkedFree(impl, x, parameterCount(), samples);
+  VecX r;
   impl.evaluate(impl.fullOf(xe), samples, r, nullptr);
   vpColVector out(static_cast<unsigned int>(r.size()));
   for (Eigen::Index k = 0; k < r.size(); ++k)
@@ -467,12 +479,8 @@ vpColVector vpProximityCalibration::residuals(const vpColVector &x, const std::v
 vpMatrix vpProximityCalibration::jacobian(const vpColVector &x, const std::vector<vpProximityCalibrationSample> &samples) const
 {
   const Impl impl(ringsOf(m_initial, m_options.model), m_initial.getSensors(), {}, m_planes, m_options);
-  validateSamples(samples, impl.n, impl.planes);
-  if (x.size() != parameterCount())
-    fail(vpProximityException::badDimension, "x has " + std::to_string(x.size()) + " entries, " + std::to_string(parameterCount()) + " expected");
-  VecX xe(x.size()), r;
-  for (unsigned int k = 0; k < x.size(); ++k)
-    xe[k] = x[k];
+  const VecX xe = checkedFree(impl, x, parameterCount(), samples);
+  VecX r;
   MatX Jf;
   impl.evaluate(impl.fullOf(xe), samples, r, &Jf);
   const MatX J = impl.freeJacobian(Jf);

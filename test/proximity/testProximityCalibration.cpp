@@ -28,19 +28,6 @@ using Plane = vpProximityCalibrationPlane;
 
 namespace
 {
-struct Thrown {
-  int code{-1};
-  std::string message;
-};
-Thrown thrown(const std::function<void()> &f)
-{
-  try {
-    f();
-  } catch (const vpProximityException &e) {
-    return {e.getCode(), e.getStringMessage()};
-  }
-  return {};
-}
 
 // The paper's board (config/paper.yaml): face centre (0.6, 0, 0.25) in F_B, tilted 30 deg,
 // normal (-sin 30, 0, cos 30): {n . x + D = 0} with D = -n . centre.

@@ -31,19 +31,6 @@ using Est = vpProximityPlaneEstimator;
 
 namespace
 {
-struct Thrown {
-  int code{-1};
-  std::string message;
-};
-Thrown thrown(const std::function<void()> &f)
-{
-  try {
-    f();
-  } catch (const vpProximityException &e) {
-    return {e.getCode(), e.getStringMessage()};
-  }
-  return {};
-}
 
 vpColVector normalOf(const vpPlane &p) { return vec3(p.getA(), p.getB(), p.getC()); }
 

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
+#include <string>
 #include <random>
 #include <utility>
 #include <vector>
@@ -16,6 +18,7 @@
 #include <visp3/core/vpPlane.h>
 
 #include <visp_proximity/vpProximityArray.h>
+#include <visp_proximity/vpProximityException.h>
 
 #include "vpTestCompare.h"
 
@@ -228,5 +231,23 @@ inline std::vector<vpThinFieldSensor> perturbSensors(const std::vector<vpThinFie
     out.emplace_back(S, tiltedFrom(x.getAxis(), dAxisDeg * Ut(rng), Up(rng)));
   }
   return out;
+}
+}  // namespace vpprox_test
+
+namespace vpprox_test
+{
+/*! The code and message of the vpProximityException \p f throws (code -1: none thrown). */
+struct Thrown {
+  int code{-1};
+  std::string message;
+};
+inline Thrown thrown(const std::function<void()> &f)
+{
+  try {
+    f();
+  } catch (const vpProximityException &e) {
+    return {e.getCode(), e.getStringMessage()};
+  }
+  return {};
 }
 }  // namespace vpprox_test
