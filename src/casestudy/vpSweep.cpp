@@ -630,6 +630,16 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
     return std::string(buf);
   };
   auto value = [](const std::string &x) { return x.empty() ? std::optional<double>() : std::optional<double>(std::strtod(x.c_str(), nullptr)); };
+  // A number of points.csv as the summary's tables print it: 4 significant digits (points.csv keeps
+  // every digit); a text or an empty field as it is.
+  auto brief = [](const std::string &x) {
+    char *end = nullptr;
+    const double v = std::strtod(x.c_str(), &end);
+    if (x.empty() || end != x.c_str() + x.size() || !std::isfinite(v)) return x;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return std::string(buf);
+  };
 
   const vpSweepProvenance prov = vpSweepProvenanceOf(s, cfg);
   o << "# Sweep " << vpSweepInputName(s.source_name) << "\n\n";
@@ -760,8 +770,8 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
       const vpSweepRow &r = *disagreeDynamics[i];
       o << "| " << r.point << " | " << r.array << " | " << r.law << " |";
       for (const auto &v : r.values) o << " " << v << " |";
-      o << " " << r.status << " | " << r.timeToConverge << " | " << r.predictedStatus << " | " << r.predictedTimeToConverge
-        << " | " << r.finalErrorTrue << " |\n";
+      o << " " << r.status << " | " << brief(r.timeToConverge) << " | " << r.predictedStatus << " | "
+        << brief(r.predictedTimeToConverge) << " | " << brief(r.finalErrorTrue) << " |\n";
     }
   }
 
@@ -782,7 +792,7 @@ std::string vpSweepSummary(const vpSweepPlan &plan, const std::vector<vpSweepRow
       const vpSweepRow &r = *disagree[i];
       o << "| " << r.point << " | " << r.array << " | " << r.law << " |";
       for (const auto &v : r.values) o << " " << v << " |";
-      o << " " << r.status << " | " << r.predictedInitial << " | " << r.predictedDesired << " |\n";
+      o << " " << r.status << " | " << brief(r.predictedInitial) << " | " << brief(r.predictedDesired) << " |\n";
     }
   }
   return o.str();

@@ -77,6 +77,24 @@ class PlotSweepOnARealSweep(unittest.TestCase):
         # no schema (an older sweep, a moved configuration): the raw key
         self.assertEqual(mod.axis_label(axes[0], {}), "cases[id=4].normal_error_deg")
 
+    def test_summary_tables_print_numbers_to_four_significant_digits(self):
+        # points.csv keeps every digit; the summary's tables of disagreements print 4 significant ones.
+        # With 1 s runs nothing converges: every point predicted stable is listed.
+        import csv
+        import re
+        with open(os.path.join(self.out, "summary.md")) as f:
+            text = f.read()
+        table = text[text.index("## Points where prediction and simulation disagree"):]
+        rows = [r for r in table.splitlines() if re.match(r"\| \d+ \|", r)]
+        self.assertGreater(len(rows), 0, table)
+        for r in rows:
+            for cell in r.strip("|").split("|")[-2:]:  # the two predicted criteria
+                digits = re.sub(r"[^0-9]", "", cell.strip().split("e")[0]).lstrip("0")
+                self.assertLessEqual(len(digits), 4, r)
+        with open(os.path.join(self.out, "points.csv")) as f:
+            full = [row["predicted_criterion_initial"] for row in csv.DictReader(f)]
+        self.assertTrue(any(len(re.sub(r"[^0-9]", "", v).lstrip("0")) > 4 for v in full))  # there, every digit
+
     def test_schema_entries_parse_every_block_of_the_shipped_configuration(self):
         mod = load_module()
         with open(os.path.join(ROOT, "config", "paper.yaml")) as f:
