@@ -183,7 +183,7 @@ public:
     /*! A joint beyond its limit by more than qdotMax T: no velocity within the bounds keeps any
         task velocity; the command is clamped to the bounds (J q_dot is then not s J qdot_d). */
     bool clamped{false};
-    bool taskPreserved() const { return taskScale == 1.0 && !clamped; }  //!< s = 1
+    bool taskPreserved() const { return taskScale == 1.0; }  //!< s = 1 (a clamped command has s = 0)
   };
   /*! Hard joint limits: the joint velocity nearest in the task's terms to \p qdotDesired (the law's
       q_dot plus any secondary task) that keeps every joint within [qmin, qmax] at the next control

@@ -12,6 +12,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -281,41 +282,37 @@ vpSweepProvenance vpSweepProvenanceOf(const vpSweepSpec &spec, const vpCaseConfi
   p.tool = std::string("vpprox_sweep ") + VPPROX_VERSION_STRING;
   p.inputs.push_back({"config", vpSweepInputName(cfg.source_name), sha256Hex(cfg.source_text)});
   p.inputs.push_back({"sweep", vpSweepInputName(spec.source_name), sha256Hex(spec.source_text)});
-  // The robot data file of the configuration (after --set) and of every value of an axis that sets it.
-  std::vector<std::string> robots{cfg.robot.model_file};
-  for (const vpSweepAxis &a : spec.axes)
-    if (a.key == "robot.model_file")
-      for (const std::string &v : a.values)
-        if (std::find(robots.begin(), robots.end(), v) == robots.end()) robots.push_back(v);
-  for (const std::string &f : robots) {
-    std::string hash;
+  // The files the configuration references, by content: the ones it names (after --set) and every
+  // value of an axis that sets such a key. An unreadable file is recorded so: the runs that need it
+  // refuse it, naming the file.
+  auto addUnique = [](std::vector<std::string> &files, const std::string &f) {
+    if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+  };
+  auto withAxisValues = [&](std::vector<std::string> files, const std::function<bool(const std::string &)> &setsIt) {
+    for (const vpSweepAxis &a : spec.axes)
+      if (setsIt(a.key))
+        for (const std::string &v : a.values) addUnique(files, v);
+    return files;
+  };
+  auto contentHash = [](const std::string &path) {
     try {
-      hash = sha256Hex(readTextFile(vpPackagePath(f)));
+      return sha256Hex(readTextFile(path));
     } catch (const vpYamlSchema::Error &) {
-      hash = "unreadable";  // the runs that need it refuse it, naming the file
+      return std::string("unreadable");
     }
-    p.inputs.push_back({"robot", f, hash});
-  }
-  // The estimated-array files of the cases (cases[].estimated_array_file, after --set) and of every
-  // value of an axis that sets one: their content is an input of every run that uses them.
+  };
+  // The robot data file (robot.model_file, found as the tools find it).
+  for (const std::string &f : withAxisValues({cfg.robot.model_file}, [](const std::string &k) { return k == "robot.model_file"; }))
+    p.inputs.push_back({"robot", f, contentHash(vpPackagePath(f))});
+  // The cases' estimated-array files (cases[].estimated_array_file, relative to the working directory).
   std::vector<std::string> arrays;
   for (const vpCaseDefinition &c : cfg.cases)
-    if (!c.estimated_array_file.empty() &&
-        std::find(arrays.begin(), arrays.end(), c.estimated_array_file) == arrays.end())
-      arrays.push_back(c.estimated_array_file);
-  for (const vpSweepAxis &a : spec.axes)
-    if (a.key.size() > 21 && a.key.compare(a.key.size() - 21, 21, ".estimated_array_file") == 0)
-      for (const std::string &v : a.values)
-        if (std::find(arrays.begin(), arrays.end(), v) == arrays.end()) arrays.push_back(v);
-  for (const std::string &f : arrays) {
-    std::string hash;
-    try {
-      hash = sha256Hex(readTextFile(f));
-    } catch (const vpYamlSchema::Error &) {
-      hash = "unreadable";
-    }
-    p.inputs.push_back({"array", vpSweepInputName(f), hash});
-  }
+    if (!c.estimated_array_file.empty()) addUnique(arrays, c.estimated_array_file);
+  const std::string arrayKey = ".estimated_array_file";
+  for (const std::string &f : withAxisValues(arrays, [&](const std::string &k) {
+         return k.size() > arrayKey.size() && k.compare(k.size() - arrayKey.size(), arrayKey.size(), arrayKey) == 0;
+       }))
+    p.inputs.push_back({"array", vpSweepInputName(f), contentHash(f)});
   p.sets = cfg.overrides;
   std::string all = "vpprox_sweep fingerprint 2\n" + p.tool + "\n";
   for (const vpSweepInput &in : p.inputs) all += in.role + " " + in.sha256 + "\n";

@@ -668,33 +668,29 @@ vpHomogeneousMatrix vpRobotPandaSim::get_fMe() const
 
 void vpRobotPandaSim::getMountPose(vpSimMountFrame frame, vpHomogeneousMatrix &fMx) const
 {
-  const Impl &I = *m_impl;
-  vpPandaPoses P;
-  I.currentPoses(P);
-  switch (frame) {
-  case vpSimMountFrame::Flange:
+  if (frame == vpSimMountFrame::Flange) {
+    vpPandaPoses P;
+    m_impl->currentPoses(P);
     fillPose(P.R[8], P.t[8], fMx);
     return;
-  case vpSimMountFrame::Tool: {
-    // fMc = fMfl flMe eMc, without temporaries (the sensors sample at every physics step).
-    fillPose(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMx);
-    double out[3][4];
-    for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < 4; ++c) {
-        double acc = (c == 3) ? fMx[r][3] : 0.0;
-        for (unsigned k = 0; k < 3; ++k)
-          acc += fMx[r][k] * I.eMc[k][c];
-        out[r][c] = acc;
-      }
-    for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < 4; ++c)
-        fMx[r][c] = out[r][c];
+  }
+  get_fMe(fMx);
+  if (frame != vpSimMountFrame::Tool)
     return;
+  // fMc = fMe eMc in place, row by row (a row of the product needs only the same row of fMe), without
+  // temporaries: the sensors sample at every physics step.
+  const vpHomogeneousMatrix &eMc = m_impl->eMc;
+  for (unsigned r = 0; r < 3; ++r) {
+    double row[4];
+    for (unsigned c = 0; c < 4; ++c) {
+      double acc = (c == 3) ? fMx[r][3] : 0.0;
+      for (unsigned k = 0; k < 3; ++k)
+        acc += fMx[r][k] * eMc[k][c];
+      row[c] = acc;
+    }
+    for (unsigned c = 0; c < 4; ++c)
+      fMx[r][c] = row[c];
   }
-  case vpSimMountFrame::EndEffector:
-    break;
-  }
-  fillPose(P.R[8] * I.flRe, P.t[8] + P.R[8] * I.flTe, fMx);
 }
 
 void vpRobotPandaSim::get_fMe(vpHomogeneousMatrix &fMe) const
