@@ -180,7 +180,9 @@ TEST(RunnerValuesConvergence, EndOfDurationAgreesWithEndOnConvergence)
     const bool held = duration - *early.timeToConverge >= cfg.stop.convergence_hold_s - 1e-9;
     // A time to converge only for a converged run (one meaning per number).
     EXPECT_EQ(r.timeToConverge.has_value(), held) << buf;
-    if (r.timeToConverge) EXPECT_NEAR(*r.timeToConverge, *early.timeToConverge, 1e-9) << buf;
+    if (r.timeToConverge) {
+      EXPECT_NEAR(*r.timeToConverge, *early.timeToConverge, 1e-9) << buf;
+    }
     EXPECT_EQ(r.status, held ? vpRunStatus::Converged : vpRunStatus::NotConverged)
         << buf << ": " << r.message << (held ? "" : "\nthe run held below the threshold for hold - T only: the status at the end of the duration "
                                 "(vpClosedLoop::finish) disagrees with the end_on_convergence rule, which did not stop "

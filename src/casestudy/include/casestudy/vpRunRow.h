@@ -85,9 +85,9 @@ public:
   /*! Number of columns. */
   std::size_t size() const
   {
-    std::size_t n = 0;
-    forEachColumn([&](const char *, int, double) { ++n; });
-    return n;
+    std::size_t count = 0;
+    forEachColumn([&](const char *, int, double) { ++count; });
+    return count;
   }
   /*! True when every value that is written is finite. */
   bool allFinite() const
